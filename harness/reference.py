@@ -1,7 +1,7 @@
 """The monolithic reference: the same scenario as one ODE, solved with scipy's Radau.
 
-Every component becomes its physics block (``reference_blocks``); their states
-form one vector, their outputs are evaluated in the same dependency order the
+Every component becomes its model object (``abs_physics.registry.MODELS``: the same object its
+FMU adapter uses); their states form one vector, their outputs are evaluated in the same dependency order the
 co-simulation uses (algebraic loops iterated to 1e-13), and the whole is
 integrated with Radau (rtol 1e-9 by default). Integration restarts at every
 point where an input is not smooth (the driver's breakpoints, controller
@@ -16,6 +16,9 @@ from __future__ import annotations
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from abs_physics.model import Event, Model
+from abs_physics.registry import MODELS
+
 from . import loops
 from .master import SimulationError, recorded_columns
 from .reference_blocks import BLOCKS
@@ -28,18 +31,23 @@ class Reference:
     def __init__(self, system: System, record: list[str] | None = None, rtol: float = 1e-9, atol: float = 1e-12):
         self.system, self.rtol, self.atol = system, rtol, atol
         self.extra_record = list(record or [])
-        missing = [f"{c.name} ({c.model})" for c in system.components.values() if c.model not in BLOCKS]
+        missing = [f"{c.name} ({c.model})" for c in system.components.values()
+                   if c.model not in MODELS and c.model not in BLOCKS]
         if missing:
             raise ScenarioError("the reference engine has no physics for " + ", ".join(missing)
                                 + ": it knows only abs-cosim's own models")
 
     def _build(self, overrides: dict | None):
-        self.blocks, self.offsets, self.inputs = {}, {}, {}
+        self.blocks, self.offsets, self.inputs, self.discrete = {}, {}, {}, {}
         offset = 0
         for name, comp in self.system.components.items():
             values = comp.effective_parameters((overrides or {}).get(name))
-            block = BLOCKS[comp.model](name, values)
+            if comp.model in MODELS:
+                block = MODELS[comp.model].from_values(values)
+            else:
+                block = _Legacy(BLOCKS[comp.model](name, values), self.system.scenario.start_time)
             self.blocks[name] = block
+            self.discrete[name] = None
             self.inputs[name] = {v.name: values[v.name] for v in comp.fmu.variables.values()
                                  if v.causality == "input"}
             self.offsets[name] = slice(offset, offset + block.n)
@@ -71,7 +79,7 @@ class Reference:
 
     def _output(self, node, t, y) -> float:
         comp, output = node
-        return self.blocks[comp].outputs(t, y[self.offsets[comp]], self.inputs[comp])[output]
+        return self.blocks[comp].outputs(t, y[self.offsets[comp]], self.inputs[comp], self.discrete[comp])[output]
 
     def _set_from(self, node, value) -> None:
         for c in self.system.connections_from(*node):
@@ -84,7 +92,7 @@ class Reference:
         block = self.blocks[comp]
         if var in self.inputs[comp]:
             return self.inputs[comp][var]
-        outputs = block.outputs(t, y[self.offsets[comp]], self.inputs[comp])
+        outputs = block.outputs(t, y[self.offsets[comp]], self.inputs[comp], self.discrete[comp])
         if var not in outputs:
             raise ScenarioError(f"reference: {comp}.{var} is not an input or output the reference computes")
         return outputs[var]
@@ -94,7 +102,8 @@ class Reference:
         dy = np.empty(self.n)
         for name, block in self.blocks.items():
             if block.n:
-                dy[self.offsets[name]] = block.rates(t, y[self.offsets[name]], self.inputs[name])
+                dy[self.offsets[name]] = block.derivatives(t, y[self.offsets[name]], self.inputs[name],
+                                                           self.discrete[name])
         return dy
 
     # ------------------------------------------------------------------ run
@@ -105,14 +114,12 @@ class Reference:
         t0, t_end, h = sc.start_time, sc.stop_time, sc.step
         grid = t0 + h * np.arange(step_count(sc) + 1)
         y = np.zeros(self.n)
-        self._evaluate(t0, y)
-        for name, block in self.blocks.items():
-            y[self.offsets[name]] = block.initial(t0, self.inputs[name])
         # initial states that depend on inputs (steady starts) may change the inputs: settle them
-        for _ in range(3):
+        for _ in range(4):
             self._evaluate(t0, y)
             for name, block in self.blocks.items():
-                y[self.offsets[name]] = block.initial(t0, self.inputs[name])
+                y[self.offsets[name]] = block.initial(self.inputs[name])
+                self.discrete[name] = block.initial_discrete(self.inputs[name])
         events = self._events()
         stops = self._stop_event()
         rows, times = [], []
@@ -150,7 +157,7 @@ class Reference:
                     self._evaluate(t_stop, y)
                     name, event = events[i]
                     sub = self.offsets[name]
-                    y[sub] = event.on(t_stop, y[sub], self.inputs[name])
+                    y[sub], self.discrete[name] = event.on(t_stop, y[sub], self.inputs[name], self.discrete[name])
             t = t_stop
             if progress:
                 progress(int((t - t0) / h), len(grid) - 1)
@@ -178,7 +185,7 @@ class Reference:
 
         def fn(t, y):
             self._evaluate(t, y)
-            return event.fn(t, y[self.offsets[name]], self.inputs[name])
+            return event.fn(t, y[self.offsets[name]], self.inputs[name], self.discrete[name])
 
         fn.terminal, fn.direction = True, event.direction
         return fn
@@ -210,4 +217,32 @@ class Reference:
             if block.sample_period and abs(((t - self.system.scenario.start_time) / block.sample_period)
                                            - round((t - self.system.scenario.start_time) / block.sample_period)) < 1e-9:
                 self._evaluate(t, y)
-                block.sample(t, y[self.offsets[name]], self.inputs[name])
+                self.discrete[name] = block.sample(t, y[self.offsets[name]], self.inputs[name], self.discrete[name])
+
+
+class _Legacy(Model):
+    """A reference_blocks block seen as a model object, for the models not yet moved to abs_physics."""
+
+    def __init__(self, block, t0: float):
+        self.block, self.t0 = block, t0
+        self.n, self.sample_period = block.n, block.sample_period
+
+    def initial(self, u):
+        return self.block.initial(self.t0, u)
+
+    def outputs(self, t, x, u, d=None):
+        return self.block.outputs(t, x, u)
+
+    def derivatives(self, t, x, u, d=None):
+        return self.block.rates(t, x, u)
+
+    def sample(self, t, x, u, d):
+        self.block.sample(t, x, u)
+        return d
+
+    def events(self):
+        return [Event(e.name, lambda t, x, u, d, e=e: e.fn(t, x, u), e.direction,
+                      lambda t, x, u, d, e=e: (e.on(t, x, u), d)) for e in self.block.events()]
+
+    def breakpoints(self):
+        return self.block.breakpoints()

@@ -14,13 +14,12 @@ import numpy as np
 
 from abs_physics import actuator as act
 from abs_physics import bang_bang as bb
-from abs_physics import driver, lugre_distributed, lugre_lumped, lugre_steady, magic_formula, road, slip, slip_table
+from abs_physics import lugre_distributed, lugre_lumped, lugre_steady, magic_formula, road, slip, slip_table
 from abs_physics import pi_controller as pi
 from abs_physics import quarter_car as car
 from abs_physics import rule_based as rb
 from abs_physics import sliding_mode as smc
 from abs_physics.presets import lugre_params, magic_formula_coefficients
-from abs_physics.tables import evaluate
 
 
 class Event:
@@ -54,19 +53,6 @@ class Block:
 
     def sample(self, t: float, x: np.ndarray, u: dict) -> None:
         """Discrete update at t = k * sample_period (controllers)."""
-
-
-class DriverBlock(Block):
-    def __init__(self, name, values):
-        super().__init__(name, values)
-        keys = ("t_start", "level", "rise_time", "rate", "initial", "fig42_timing", "table")
-        self.times, self.torques = driver.breakpoints(values["profile"], **{k: values[k] for k in keys})
-
-    def outputs(self, t, x, u):
-        return {"Tb_driver": evaluate(t, self.times, self.torques)}
-
-    def breakpoints(self):
-        return list(self.times)
 
 
 class RoadBlock(Block):
@@ -355,13 +341,7 @@ class BangBangBlock(_SampledBlock):
         self.u = bb.sample(bb.BangBangState(self.u, x[0], x[1]), u["v"], u["omega"], self.p).u
 
 
-class NoABSBlock(Block):
-    def outputs(self, t, x, u):
-        return {"Tb_cmd": u["Tb_driver"], "slip_ref": 0.0, "active": False}
-
-
 BLOCKS = {
-    "Driver": DriverBlock,
     "Road": RoadBlock,
     "BrakeActuator": ActuatorBlock,
     "QuarterCar": QuarterCarBlock,
@@ -374,5 +354,4 @@ BLOCKS = {
     "SlidingModeController": SMCBlock,
     "RuleBasedABS": RuleBlock,
     "BangBangABS": BangBangBlock,
-    "NoABS": NoABSBlock,
 }

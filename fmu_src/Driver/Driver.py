@@ -1,20 +1,19 @@
 """Driver: the brake torque demand over time (step, ramp, Fig. 4.2 sequence, table) as an FMI 2.0 slave.
 
-Thin adapter: ports and parameters here, profiles in ``abs_physics.driver``.
+Thin adapter: ports and parameters here, the physics is ``abs_physics.driver.Driver``.
 """
-
-from types import SimpleNamespace
 
 from pythonfmu import DefaultExperiment
 
-from abs_fmu.slave import AbsSlave, Var
+from abs_fmu.model_slave import ModelSlave
+from abs_fmu.slave import Var
 from abs_physics import driver
-from abs_physics.tables import evaluate
 
 
-class Driver(AbsSlave):
+class Driver(ModelSlave):
     """Brake torque demand T_driver(t)."""
 
+    PHYSICS = driver.Driver
     description = "Driver brake demand: step, ramp, the thesis's Fig. 4.2 sequence, or a table"
     default_experiment = DefaultExperiment(start_time=0.0, stop_time=2.5, step_size=1e-3)
     VARIABLES = (
@@ -31,27 +30,3 @@ class Driver(AbsSlave):
         Var("table", "parameter", type="String", start="",
             description="table: 't0 T0; t1 T1; ...' [s, N m], linear between rows"),
     )
-
-    def __init__(self, **kwargs):
-        self.time = 0.0
-        super().__init__(**kwargs)
-
-    def setup_experiment(self, start_time, stop_time=None, tolerance=None):
-        self.time = start_time
-
-    def build_model(self, values):
-        keys = ("t_start", "level", "rise_time", "rate", "initial", "fig42_timing", "table")
-        times, torques = driver.breakpoints(values["profile"], **{k: values[k] for k in keys})
-        return SimpleNamespace(times=times, torques=torques)
-
-    def output_value(self, model, name):
-        return evaluate(self.time, model.times, model.torques)
-
-    def advance(self, model, t, h):
-        self.time = t + h
-
-    def save_state(self):
-        return {"time": self.time}
-
-    def load_state(self, state):
-        self.time = float(state["time"])

@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import copy
 import math
+import sys
 from dataclasses import dataclass
 from functools import partial
 from typing import Any
@@ -39,6 +40,9 @@ from abs_physics.errors import ParameterError, require_choice, require_range
 from abs_physics.presets import apply_preset
 
 from . import __version__
+
+#: one reference to the globals of every execution of a model file (see AbsSlave.__init_subclass__)
+_MODEL_FILE_GLOBALS: list[dict] = []
 
 _TYPES = {"Real": Real, "Integer": Integer, "Boolean": Boolean, "String": String}
 _KINDS = ("input", "output", "parameter", "local")
@@ -90,6 +94,20 @@ class AbsSlave(Fmi2Slave):
     #: the model over its default experiment in the conformance checks (cross-check *_in.csv,
     #: C host, documentation plot); inputs not listed stay at their start values
     EXAMPLE_INPUTS: dict[str, float] = {}
+
+    def __init_subclass__(cls, **kwargs):
+        super().__init_subclass__(**kwargs)
+        # pythonfmu 0.6 executes the model file again at every instantiation and then DECREFs the module
+        # dict it only borrowed (PySlaveInstance.cpp findClass; docs/dev/issue-11-findings.md section 2).
+        # The functions a file defines each hold a reference to that dict and leak with their class, which
+        # has always hidden the missing reference; an adapter that defines no function of its own (its
+        # physics is a model object) would let the dict be freed after a few instantiations and crash the
+        # host in the garbage collector. The class statement runs in the file's code: keep its globals.
+        frame = sys._getframe(1)
+        while frame is not None and frame.f_code.co_name != "<module>":  # past ABCMeta.__new__, super() hooks
+            frame = frame.f_back
+        if frame is not None:
+            _MODEL_FILE_GLOBALS.append(frame.f_globals)
 
     author = "abs-cosim developers"
     license = "MIT"

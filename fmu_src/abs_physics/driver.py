@@ -16,10 +16,13 @@ uses to restart its integration.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from .errors import ParameterError, require_choice, require_range
-from .tables import parse_table
+from .model import Model
+from .tables import evaluate, parse_table
 
 PROFILES = ("step", "ramp", "fig4.2", "table")
 
@@ -54,3 +57,27 @@ def breakpoints(profile: str, *, t_start=0.0, level=0.0, rise_time=0.0, rate=0.0
     if level < initial:
         raise ParameterError("level", level, f"[initial, inf) = [{initial:g}, inf)", "a ramp rises")
     return np.array([0.0, t_start, t_start + (level - initial) / rate]), np.array([initial, initial, level])
+
+
+#: the parameters a profile reads besides ``profile`` (the FMU's, in ``breakpoints``' keywords)
+PROFILE_PARAMETERS = ("t_start", "level", "rise_time", "rate", "initial", "fig42_timing", "table")
+
+
+@dataclass(frozen=True)
+class Driver(Model):
+    """The demand T_driver(t): no state, one output, breakpoints where it is not smooth."""
+
+    MODEL = "Driver"
+    ROLE = "driver"
+    times: np.ndarray
+    torques: np.ndarray
+
+    @classmethod
+    def from_values(cls, values):
+        return cls(*breakpoints(values["profile"], **{k: values[k] for k in PROFILE_PARAMETERS}))
+
+    def outputs(self, t, x, u, d=None):
+        return {"Tb_driver": evaluate(t, self.times, self.torques)}
+
+    def breakpoints(self):
+        return list(self.times)

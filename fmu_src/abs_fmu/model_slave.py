@@ -1,0 +1,100 @@
+"""The one generic adapter: an FMU whose physics is an ``abs_physics`` model object.
+
+An adapter names its ports (``VARIABLES``: FMI's business: units, descriptions, direct
+dependencies, input ranges) and its physics class (``PHYSICS``, a ``abs_physics.model.Model``);
+everything the model does comes from that object, the same one the reference engine uses:
+
+* parameters: ``PHYSICS.from_values`` checks them (presets and default preset from the class);
+* at exitInitializationMode the state starts at ``initial`` / ``initial_discrete`` of the inputs;
+* outputs are ``outputs`` of time, state and inputs, computed once per change of any of them;
+* doStep is ``step`` over [t, t + h] with the inputs held.
+
+Before exitInitializationMode the outputs use the state the model would start from
+(``PRE_INIT_STATE = "initial"``) or zeros (``"zeros"``, what the tires have always reported there).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+from .slave import AbsSlave
+
+
+class ModelSlave(AbsSlave):
+    """Base of every adapter whose physics is one model object."""
+
+    PHYSICS: type = None
+    PRE_INIT_STATE = "initial"
+
+    def __init_subclass__(cls, **kwargs):
+        super().__init_subclass__(**kwargs)
+        physics = cls.__dict__.get("PHYSICS")
+        if physics is not None:  # presets live with the physics; the adapter only declares its ports
+            cls.PRESETS, cls.DEFAULT_PRESET = physics.PRESETS, physics.DEFAULT_PRESET
+
+    def __init__(self, **kwargs):
+        self.time = 0.0
+        self.x = None
+        self.d = None
+        self._outputs = None  # the outputs of the current time, state and inputs, once computed
+        super().__init__(**kwargs)
+        self._input_names = tuple(v.name for v in self.VARIABLES if v.kind == "input")
+
+    # ------------------------------------------------------------ the model
+    def inputs(self) -> dict:
+        return {name: getattr(self, name) for name in self._input_names}
+
+    def build_model(self, values):
+        return self.PHYSICS.from_values(values)
+
+    def setup_experiment(self, start_time, stop_time=None, tolerance=None):
+        self.time = float(start_time)
+        self._outputs = None
+
+    def initialize_state(self, model):
+        u = self.inputs()
+        self.x, self.d = list(model.initial(u)), model.initial_discrete(u)
+        self._outputs = None
+
+    def current_state(self, model):
+        """(x, d) now: the model's own after initialisation, its start state (or zeros) before."""
+        if self._initialised:
+            return self.x, self.d
+        u = self.inputs()
+        x = list(model.initial(u)) if self.PRE_INIT_STATE == "initial" else [0.0] * model.n
+        return x, model.initial_discrete(u)
+
+    def output_value(self, model, name):
+        if self._outputs is None or self._outputs[0] is not model:
+            x, d = self.current_state(model)
+            self._outputs = (model, model.outputs(self.time, x, self.inputs(), d))
+        return self._outputs[1][name]
+
+    def advance(self, model, t, h):
+        self.x = list(model.step(t, h, self.x, self.inputs(), self.d))
+        self.time = t + h
+        self._outputs = None
+
+    # ------------------------------------------------- what invalidates outputs
+    def _set_input(self, var, value) -> None:
+        super()._set_input(var, value)
+        self._outputs = None
+
+    def _set_parameter(self, var, value) -> None:
+        super()._set_parameter(var, value)
+        self._outputs = None
+
+    # ------------------------------------------------------------- FMU state
+    def save_state(self):
+        d = dataclasses.asdict(self.d) if dataclasses.is_dataclass(self.d) else self.d
+        return {"x": None if self.x is None else [float(v) for v in self.x], "d": d, "time": self.time}
+
+    def load_state(self, state):
+        self.x, self.time = state["x"], float(state["time"])
+        d = state["d"]
+        if d is not None and self._initialised:
+            template = self._built_model().initial_discrete(self.inputs())
+            if dataclasses.is_dataclass(template):
+                d = type(template)(**d)
+        self.d = d
+        self._outputs = None

@@ -1,0 +1,98 @@
+"""The physics of one model as one object, shared by its FMU adapter and the reference engine.
+
+A model's equations stay plain functions in its own module (``lugre_lumped.z_step``,
+``quarter_car.step``, ...). Its :class:`Model` subclass, defined beside them, bundles the
+validated parameters and says, once, how those functions make the model:
+
+* ``from_values``  every parameter checked (ParameterError naming it); presets already applied
+* ``initial`` / ``initial_discrete``  the continuous and discrete state at the start, from the inputs
+* ``outputs``      every output from time, state and inputs
+* ``step``         the state after a step h with the inputs held: what the FMU does (exact where it can)
+* ``derivatives``, ``events``, ``breakpoints``  what the reference engine integrates with Radau
+* ``sample``       the discrete update at t0 + k Ts (controllers, ``sample_period``)
+
+A model object is immutable: states are passed in and returned, never kept, so the FMU adapter
+(one instance, one state) and the reference engine (one state vector for the whole system) each
+hold them their own way. ``u`` is a mapping port name -> value of the model's inputs; ``x`` a
+sequence of floats (a list in the FMU, a numpy view in the reference); ``d`` the discrete state
+(None, or a small immutable value such as a dataclass).
+
+The one registration of a model is ``registry.MODELS``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Callable, ClassVar, Mapping
+
+Inputs = Mapping[str, Any]
+
+
+@dataclass(frozen=True)
+class Event:
+    """A zero crossing of ``fn(t, x, u, d)`` in ``direction`` (-1 falling, +1 rising, 0 both) where the
+    reference engine stops, calls ``on(t, x, u, d) -> (x, d)`` and restarts (modes, table breakpoints)."""
+
+    name: str
+    fn: Callable
+    direction: int
+    on: Callable
+
+
+def unchanged(t, x, u, d):
+    """The ``on`` of an event that only restarts the integration (a kink, not a mode change)."""
+    return x, d
+
+
+class Model:
+    """Base of every model's physics. Subclasses set the class attributes and override what they have."""
+
+    #: the FMU model identifier: the registry key and the adapter folder's name
+    MODEL: ClassVar[str] = ""
+    #: "driver", "road", "actuator", "vehicle", "tire" or "controller" (DESIGN section 3)
+    ROLE: ClassVar[str] = ""
+    #: preset name -> {parameter: value}; DEFAULT_PRESET names the one a fresh FMU uses
+    PRESETS: ClassVar[dict[str, dict]] = {}
+    DEFAULT_PRESET: ClassVar[str | None] = None
+
+    #: number of continuous states (the reference integrates them; the FMU steps them)
+    n: int = 0
+    #: discrete updates at t0 + k sample_period (controllers); None: none
+    sample_period: float | None = None
+
+    @classmethod
+    def from_values(cls, values: dict) -> "Model":
+        """The model for the effective parameter values; ParameterError naming a refused one."""
+        raise NotImplementedError
+
+    def initial(self, u: Inputs) -> list[float]:
+        """The continuous state at the start time, from the start inputs."""
+        return [0.0] * self.n
+
+    def initial_discrete(self, u: Inputs):
+        """The discrete state at the start time (None: the model has none)."""
+        return None
+
+    def outputs(self, t: float, x, u: Inputs, d=None) -> dict:
+        """Every output at time t."""
+        raise NotImplementedError
+
+    def derivatives(self, t: float, x, u: Inputs, d=None) -> list[float]:
+        """dx/dt (the reference engine's right-hand side)."""
+        return [0.0] * self.n
+
+    def step(self, t: float, h: float, x, u: Inputs, d=None) -> list[float]:
+        """The continuous state at t + h with the inputs held over the step (the FMU's doStep)."""
+        return list(x)
+
+    def sample(self, t: float, x, u: Inputs, d):
+        """The discrete state after a sample at time t (only models with a sample_period)."""
+        return d
+
+    def events(self) -> list[Event]:
+        """Zero crossings the reference engine must stop at."""
+        return []
+
+    def breakpoints(self) -> list[float]:
+        """Times where an output is not smooth in t (the reference restarts its integration there)."""
+        return []

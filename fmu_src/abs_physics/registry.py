@@ -1,0 +1,23 @@
+"""THE one registration of a model: its physics class (``model.Model``) under its FMU model identifier.
+
+Adding a model means: its physics module here in ``abs_physics`` (equations and the class),
+its adapter folder ``fmu_src/<Model>/`` (``<Model>.py`` with the ports and ``PHYSICS``, and a
+README.md with its equations), and one entry below. The reference engine, the presets a
+scenario resolves, the mu-slip curves and the tests find the model here.
+"""
+
+from __future__ import annotations
+
+from .driver import Driver
+from .model import Model
+from .no_abs import NoABS
+
+MODELS: dict[str, type[Model]] = {m.MODEL: m for m in (
+    Driver,
+    NoABS,
+)}
+
+
+def by_role(role: str) -> tuple[str, ...]:
+    """The model identifiers of one role ("tire", "controller", ...), in registration order."""
+    return tuple(name for name, m in MODELS.items() if m.ROLE == role)

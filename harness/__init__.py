@@ -3,7 +3,8 @@
 This package (source folder ``harness/``) holds the master side: the FMU build
 (``build``, ``model_description``), scenarios and systems (``scenario``,
 ``system``), the co-simulation master (``master``) and the monolithic
-reference (``reference``), metrics and plots, the command line (``cli``), and
+reference (``reference``), the one entry point ``simulate`` (``simulation``), metrics and plots,
+the command line (``cli``), and
 analyses built on the physics package ``abs_physics`` (``mu_slip``, ``fitting``).
 
     from abs_cosim import System, simulate
@@ -34,9 +35,10 @@ def _drop_fmu_resources_from_path() -> None:
 
 _drop_fmu_resources_from_path()
 
-from .master import CoSimulation, SimulationError, simulate  # noqa: E402
+from .master import CoSimulation, SimulationError  # noqa: E402
 from .reference import Reference  # noqa: E402
 from .results import Result  # noqa: E402
+from .simulation import ENGINES, simulate  # noqa: E402
 from .system import System  # noqa: E402
 
-__all__ = ["CoSimulation", "Reference", "Result", "SimulationError", "System", "simulate", "__version__"]
+__all__ = ["CoSimulation", "ENGINES", "Reference", "Result", "SimulationError", "System", "simulate", "__version__"]

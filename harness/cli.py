@@ -166,9 +166,9 @@ def _run(args) -> int:
 
 
 def _jsonable(value):
-    from .results import _plain
+    from .results import plain
 
-    return _plain(value)
+    return plain(value)
 
 
 def _compare(args) -> int:

@@ -11,7 +11,7 @@ import numpy as np
 from . import metrics, plots
 from .controllers import (CONTROLLERS, DEFAULT_SET, NotApplicable, controller_component, label as choice_label,
                           with_controller)
-from .results import _plain
+from .results import plain
 from .roles import find
 from .runner import execute, prepare, set_initial_speed
 from .scenario import Scenario
@@ -107,7 +107,7 @@ def write(comparison: Comparison, directory) -> dict:
                   + comparison.table(markdown=True) + "\n\n"
                   + "\n".join(f"![{p.stem}]({p.name})" for p in figures) + "\n")
     js = directory / "comparison.json"
-    js.write_text(json.dumps(_plain({"scenario": comparison.scenario, "engine": comparison.engine,
+    js.write_text(json.dumps(plain({"scenario": comparison.scenario, "engine": comparison.engine,
                                      "controllers": comparison.rows()}), indent=2) + "\n")
     return {"markdown": md, "json": js, "figures": figures}
 

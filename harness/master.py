@@ -45,12 +45,14 @@ from .system import LoopGroup, System, step_count
 
 
 class SimulationError(RuntimeError):
-    """A run that could not finish; ``result`` holds the signals up to the failure."""
+    """A run that could not finish; ``result`` holds the signals up to the failure, ``written`` the
+    file a command wrote them to (the command line names it)."""
 
     def __init__(self, message: str, result: Result | None = None, error: dict | None = None):
         super().__init__(message)
         self.result = result
         self.error = error or {}
+        self.written = None
 
 
 def _change(old, new) -> float:
@@ -296,22 +298,3 @@ class CoSimulation:
                     "status": ["ok", "warning", "discard", "error", "fatal"][err.status] if 0 <= err.status < 5
                     else err.status, "time": state["time"], "message": err.messages[-1] if err.messages else ""}
         return {"component": None, "function": None, "status": None, "time": state["time"], "message": str(err)}
-
-
-def simulate(system: System, overrides: dict | None = None, record: list[str] | None = None,
-             progress=None) -> Result:
-    """Run a system once with a fresh master and measure it (convenience for the Python API):
-    ``result.metrics`` as ``abs-cosim run`` computes them (``metrics.compute``)."""
-    from . import metrics
-
-    with CoSimulation(system, list(record or []) + metrics.signals_needed(system)) as master:
-        result = master.run(overrides, progress)
-    saved = {name: dict(comp.parameters) for name, comp in system.components.items()}
-    try:  # measured with the parameters the run used
-        for name, values in (overrides or {}).items():
-            system.components[name].parameters.update(values)
-        result.metrics = metrics.compute(result, system)
-    finally:
-        for name, values in saved.items():
-            system.components[name].parameters = values
-    return result

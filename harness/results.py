@@ -28,7 +28,7 @@ class Result:
     error: dict | None = None
     metrics: dict = field(default_factory=dict)
     info: dict = field(default_factory=dict)
-    files: dict = field(default_factory=dict)  # what run_scenario wrote: {"results", "metrics", "figures"}
+    files: dict = field(default_factory=dict)  # what `abs-cosim run` wrote: {"results", "metrics", "figures"}
 
     def __getitem__(self, name: str) -> np.ndarray:
         try:
@@ -72,7 +72,7 @@ class Result:
     def write_metrics(self, path) -> Path:
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(json.dumps(_plain(self.summary()), indent=2) + "\n")
+        path.write_text(json.dumps(plain(self.summary()), indent=2) + "\n")
         return path
 
     def write(self, directory) -> dict:
@@ -91,11 +91,12 @@ def read_csv(path) -> tuple[np.ndarray, dict]:
     return data[:, 0], {n: data[:, i] for i, n in enumerate(names) if i}
 
 
-def _plain(value):
+def plain(value):
+    """A value as JSON can hold it: numpy scalars as Python numbers, inf and nan as None."""
     if isinstance(value, dict):
-        return {k: _plain(v) for k, v in value.items()}
+        return {k: plain(v) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
-        return [_plain(v) for v in value]
+        return [plain(v) for v in value]
     if isinstance(value, (np.floating, np.integer)):
         return value.item()
     if isinstance(value, float) and not np.isfinite(value):

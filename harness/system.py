@@ -174,7 +174,7 @@ def build_system(scenario: Scenario, dist: Path | None = None) -> System:
                                               bindings)
         system = System(scenario, components, list(scenario.connections))
         resolve_bindings(system)
-        _check(system)
+        check_system(system)
         _default_stop(system)
         system.propagation = _propagation_order(system)
         system.stepping_order = _stepping_order(system)
@@ -191,6 +191,11 @@ def _is_binding(value) -> bool:
 
 def _parse_binding(comp: str, name: str, value: str) -> tuple[str, str]:
     return parse_signal(value[1:], f"component {comp}: {name} = {value!r}: the binding")
+
+
+def start_binding(comp: str, name: str, value) -> tuple[str, str] | None:
+    """(component, parameter) that a start value "@car.m" binds to, or None for a plain value."""
+    return _parse_binding(comp, name, value) if _is_binding(value) else None
 
 
 def resolve_bindings(system: System) -> None:
@@ -269,7 +274,7 @@ def check_parameters(system: System) -> dict:
 
     A refusal is a ScenarioError with the FMU's own message, before anything runs or is
     written. Returns the instances, reset (fmi2Reset) and ready for a run: the master takes them
-    instead of instantiating again (``runner.execute``); the caller frees what it does not use."""
+    instead of instantiating again (``simulation.simulate``); the caller frees what it does not use."""
     from .fmi import FmuError
 
     instances = {}
@@ -336,7 +341,9 @@ def _variable(system: System, comp: str, var: str, what: str):
 _PY_TYPES = {"Real": (int, float), "Integer": (int,), "Enumeration": (int,), "Boolean": (bool,), "String": (str,)}
 
 
-def _check(system: System) -> None:
+def check_system(system: System) -> None:
+    """Connections, inputs, parameters (names, causality, types, preset overrides), recorded
+    variables and the stop condition against the FMUs (also after a change of parameters)."""
     fed = {}
     for c in system.connections:
         src = _variable(system, c.src, c.output, f"connection {c}")
@@ -364,7 +371,7 @@ def _check(system: System) -> None:
             if (isinstance(value, bool) and var.type != "Boolean") or not isinstance(value, _PY_TYPES[var.type]):
                 raise ScenarioError(f"component {comp.name}: {name} = {value!r} is not a {var.type}")
     for comp in system.components.values():
-        _check_preset_overrides(comp)
+        check_preset_overrides(comp)
     for signal in system.scenario.record:
         _variable(system, *parse_signal(signal, "recorded variable"), "record")
     stop = system.scenario.stop_when
@@ -372,7 +379,7 @@ def _check(system: System) -> None:
         _variable(system, stop.component, stop.variable, f"stop condition {stop}")
 
 
-def _check_preset_overrides(comp: Component) -> None:
+def check_preset_overrides(comp: Component) -> None:
     """Refuse a parameter the FMU would silently replace by its preset.
 
     Our FMUs apply a chosen preset to every parameter left at the default preset's value (so

@@ -19,8 +19,8 @@ from fmpy.validation import validate_fmu
 from abs_cosim.build import DEFAULT_DEST
 from abs_cosim.importers.common import stop_position
 from abs_cosim.importers.libcosim import run_job
-from abs_cosim.master import simulate
-from abs_cosim.runner import prepare
+from abs_cosim import simulate
+from abs_cosim.simulation import prepare
 from abs_cosim.ssp_export import export_ssp
 from abs_cosim.ssp_check import check
 from abs_cosim.system import build_system
@@ -29,8 +29,8 @@ RUN_TO = {"thesis-pi": 5.5, "thesis-smc": 5.0, "panic-dry": 4.5}  # s: past each
 
 
 def _ours(scenario, step=1e-3):
-    with build_system(prepare(scenario, step=step)) as system:
-        result = simulate(system, record=["car.x"])
+    with build_system(prepare(scenario, step_size=step)) as system:
+        result = simulate(system, output=["car.x"])
     return stop_position(result["car.v"], result["car.x"])
 
 
@@ -180,7 +180,7 @@ def test_our_run_of_the_archive_is_bit_identical(scenario, archives):
     runs = []
     for source in (scenario, str(archives[scenario])):
         with System.load(source) as system:
-            runs.append(simulate(system, record=["car.x"]))
+            runs.append(simulate(system, output=["car.x"]))
     assert len(runs[0].time) == len(runs[1].time)
     assert (runs[0]["car.x"] == runs[1]["car.x"]).all() and (runs[0]["car.v"] == runs[1]["car.v"]).all()
 

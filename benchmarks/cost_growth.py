@@ -25,7 +25,7 @@ from pathlib import Path
 import abs_cosim
 from abs_cosim import fmi, metrics
 from abs_cosim.master import CoSimulation
-from abs_cosim.runner import prepare
+from abs_cosim.simulation import prepare
 from abs_cosim.scenario import from_dict
 from abs_cosim.system import build_system
 

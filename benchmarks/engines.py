@@ -36,7 +36,7 @@ from abs_cosim.importers.fmpy_ssp import run_fmpy_ssp
 from abs_cosim.importers.libcosim import available as libcosim_available, run_libcosim
 from abs_cosim.master import CoSimulation
 from abs_cosim.reference import Reference
-from abs_cosim.runner import prepare
+from abs_cosim.simulation import prepare
 from abs_cosim.ssp_export import export_ssp
 from abs_cosim.system import build_system
 
@@ -48,7 +48,7 @@ SCENARIO = "panic-dry"
 
 
 def _system(stop_time: float, step: float, algorithm: str = "gauss-seidel"):
-    sc = prepare(SCENARIO, stop_time=stop_time, step=step, algorithm=algorithm)
+    sc = prepare(SCENARIO, stop_time=stop_time, step_size=step, algorithm=algorithm)
     sc.stop_when = None
     return build_system(sc)
 

@@ -135,21 +135,28 @@ def format_metrics(metrics: dict) -> str:
 
 
 def _run(args) -> int:
+    from . import metrics, plots
     from .master import SimulationError
     from .progress import Progress
-    from .runner import run_scenario
+    from .simulation import prepare, simulate
+    from .system import build_system
 
     name = args.scenario
     out = args.out or Path("results") / (Path(name).stem + ("" if args.engine == "cosim" else f"-{args.engine}"))
+    sc = prepare(name, step_size=args.step, stop_time=args.stop_time, algorithm=args.algorithm)
     progress = Progress(f"{Path(name).stem} ({args.engine})", enabled=None if not args.json else False)
-    try:
-        result = run_scenario(name, engine=args.engine, out=out, figures=not args.no_plots, progress=progress,
-                              v0=args.v0, step=args.step, stop_time=args.stop_time, algorithm=args.algorithm)
-    except SimulationError as err:
+    with build_system(sc) as system:
+        try:
+            result = simulate(system, engine=args.engine, v0=args.v0, progress=progress)
+        except SimulationError as err:  # what was computed stays on disk; main names the file
+            progress.close()
+            if err.result is not None:
+                err.written = err.result.write(out)["results"]
+            raise
         progress.close()
-        print(f"abs-cosim: error: {err}; partial results in {out / 'results.csv'}", file=sys.stderr)
-        return 1
-    progress.close()
+        result.files = dict(result.write(out), figures=[])
+        if not args.no_plots:
+            result.files["figures"] = plots.stop_figures(result, system, out, metrics.reference_slip(result, system))
     summary = result.summary()
     if args.json:
         files = {k: [str(Path(p).resolve()) for p in v] if isinstance(v, list) else str(Path(v).resolve())
@@ -500,8 +507,9 @@ def main(argv=None) -> int:
     except (UsageError, ParameterError, BuildError, ScenarioError, FmuError) as err:
         print(f"abs-cosim: error: {err}", file=sys.stderr)
         return 2
-    except SimulationError as err:  # a run that failed (run itself reports it with its partial results)
-        print(f"abs-cosim: error: {err}", file=sys.stderr)
+    except SimulationError as err:  # a run that failed; what it computed is on disk if a command wrote it
+        print(f"abs-cosim: error: {err}" + (f"; partial results in {err.written}" if err.written else ""),
+              file=sys.stderr)
         return 1
     except KeyboardInterrupt:
         print("abs-cosim: interrupted", file=sys.stderr)

@@ -13,8 +13,8 @@ from .controllers import (CONTROLLERS, DEFAULT_SET, NotApplicable, controller_co
                           with_controller)
 from .results import plain
 from .roles import find
-from .runner import execute, prepare, set_initial_speed
 from .scenario import Scenario
+from .simulation import prepare, simulate
 from .system import build_system
 from .tables import text_table
 
@@ -62,7 +62,7 @@ def compare(scenario: str | Scenario, controllers=None, *, engine: str = "cosim"
             step: float | None = None, progress=None) -> Comparison:
     """Run the scenario as shipped ("scenario") and with each controller swapped in (by default
     every one that fits: valve controllers need an actuator)."""
-    base = prepare(scenario, step=step)
+    base = prepare(scenario, step_size=step)
     choices = list(controllers or ("scenario",) + DEFAULT_SET)
     for c in choices:
         if c != "scenario" and c not in CONTROLLERS:
@@ -82,16 +82,11 @@ def compare(scenario: str | Scenario, controllers=None, *, engine: str = "cosim"
     for i, (choice, sc) in enumerate(variants):
         label = (f"{own.fmu} {own.parameters.get('preset', '')} (scenario)".replace("  ", " ")
                  if choice == "scenario" else choice_label(base, choice))
-        system = build_system(sc)
-        try:
-            if v0 is not None:
-                set_initial_speed(system, v0)
-            result = execute(system, engine)
+        with build_system(sc) as system:
+            result = simulate(system, engine=engine, v0=v0)
             car, tire = find(system, "vehicle"), find(system, "tire")
             out.entries.append(Entry(choice, label, result, metrics.reference_slip(result, system), car.name,
                                      tire.name if tire else None))
-        finally:
-            system.close()
         if progress:
             progress(i + 1, len(choices))
     return out

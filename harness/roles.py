@@ -1,6 +1,6 @@
 """Roles: what a component is in a stop, recognised by its ports (DESIGN section 3: every FMU of a role
 has the same ports), so a user's own vehicle or tire FMU is found as ours. Used by the metrics, the
-system's default stop condition, the controller swap, the runner's v0 and the plots."""
+system's default stop condition, the controller swap, simulate's v0 and the plots."""
 
 from __future__ import annotations
 

@@ -2,8 +2,9 @@
 
 A worker process keeps one co-simulation per system variant (the scenario with a controller
 swapped in): its FMUs are instantiated once and reset for every case (the master's ``run``),
-which is what makes a sweep cheap. A case sets its component parameters on that system, runs,
-and returns one flat row -- its values, the metrics, or the error that stopped it. A case that
+which is what makes a sweep cheap. A case runs that system with its component parameters as start values
+(``simulate(..., co_simulation=)``: bindings follow them, preset overrides are checked) and returns one
+flat row -- its values, the metrics, or the error that stopped it. A case that
 fails never stops the sweep; after a failure the variant's instances are remade, so that an FMU
 left in an error state cannot spoil the next case.
 """
@@ -23,12 +24,13 @@ def _variant(scenario: str, settings: dict, controller: str | None):
     from . import metrics
     from .controllers import with_controller
     from .master import CoSimulation
-    from .runner import prepare
+    from .simulation import prepare
     from .system import build_system
 
     key = (scenario, tuple(sorted(settings.items())), controller)
     if key not in _MASTERS:
-        sc = prepare(scenario, **settings)
+        sc = prepare(scenario, step_size=settings.get("step"), stop_time=settings.get("stop_time"),
+                     algorithm=settings.get("algorithm"))
         if controller is not None:
             sc = with_controller(sc, controller)
         system = build_system(sc)
@@ -63,8 +65,7 @@ def _changes(system, values: dict) -> dict:
 
 def run_case(case: dict, scenario: str, settings: dict) -> dict:
     """Run one case ({"index", "id", "values"}); a row for the results table, never an exception."""
-    from . import metrics
-    from .system import _check_preset_overrides
+    from .simulation import simulate
 
     t0 = time.perf_counter()
     row = {"case_id": case["id"], "index": case["index"], **case["values"], "status": "ok", "error": None,
@@ -72,17 +73,10 @@ def run_case(case: dict, scenario: str, settings: dict) -> dict:
     key = None
     try:
         key, (system, master) = _variant(scenario, settings, case["values"].get(CONTROLLER_KEY))
-        changes = _changes(system, case["values"])
-        saved = {name: dict(c.parameters) for name, c in system.components.items()}
-        try:
-            for comp, values in changes.items():
-                system.components[comp].parameters.update(values)
-                _check_preset_overrides(system.components[comp])
-            result = master.run()  # reset instances, the components' parameters as set above
-            row.update(metrics.compute(result, system))
-        finally:
-            for name, values in saved.items():
-                system.components[name].parameters = values
+        # the cached master's instances reset, not remade; the system's parameters restored after
+        result = simulate(system, start_values=_changes(system, case["values"]), co_simulation=master,
+                          validate=False)
+        row.update(result.metrics)
     except Exception as err:  # recorded, and the sweep goes on
         row.update(status="failed", error=_message(err))
         if key is not None and key in _MASTERS:

@@ -16,7 +16,7 @@ import pages
 
 import numpy as np
 
-from abs_cosim.runner import execute, prepare
+from abs_cosim.simulation import prepare, simulate
 from abs_cosim.system import build_system
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -36,9 +36,9 @@ def run_all():
     rows, traces = [], {}
     for h in STEPS:
         for engine, algorithm, label in ENGINES:
-            with build_system(prepare(SCENARIO, step=h, stop_time=STOP, algorithm=algorithm)) as system:
+            with build_system(prepare(SCENARIO, step_size=h, stop_time=STOP, algorithm=algorithm)) as system:
                 t0 = time.perf_counter()
-                result = execute(system, engine)
+                result = simulate(system, engine=engine)
                 wall = time.perf_counter() - t0
             m = result.metrics
             rows.append({"h": h, "engine": label, "x": m["stopping_distance_m"], "t": m["stop_time_s"],

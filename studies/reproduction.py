@@ -17,7 +17,7 @@ import pages
 
 import thesis_code
 
-from abs_cosim.runner import simulate_scenario
+from abs_cosim import simulate
 
 ROOT = Path(__file__).resolve().parents[1]
 DOC = ROOT / "docs" / "reproduction.md"
@@ -31,7 +31,7 @@ THESIS = {
 
 
 def run(name, v0, engine="cosim", changes=None):
-    return simulate_scenario(name, engine=engine, v0=v0, changes=changes)
+    return simulate(name, engine=engine, v0=v0, start_values=changes)
 
 
 def pressure(r) -> float:

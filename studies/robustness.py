@@ -22,7 +22,7 @@ import numpy as np
 from abs_cosim import plots
 from abs_cosim.compare import compare
 from abs_cosim.controllers import CONTROLLERS, with_controller
-from abs_cosim.runner import simulate_scenario
+from abs_cosim import simulate
 from abs_cosim.loading import load
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -36,7 +36,7 @@ CHOICES = ("none", "pi", "smc", "rule-based", "bang-bang")
 
 
 def stop(sc) -> dict:
-    return simulate_scenario(sc).metrics
+    return simulate(sc).metrics
 
 
 def belief_study():

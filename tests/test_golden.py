@@ -9,7 +9,7 @@ import pytest
 
 from golden.make import DEMO, REFERENCE, cosim, demo_rows  # tests/golden/ is a plain folder, no test module
 from abs_cosim import scenario
-from abs_cosim.runner import simulate_scenario
+from abs_cosim import simulate
 
 GOLDEN = json.loads((Path(__file__).parent / "golden" / "metrics.json").read_text())
 
@@ -37,7 +37,7 @@ def test_the_demo_comparisons_are_unchanged(built_fmus, name, v0):
 
 @pytest.mark.parametrize("name", REFERENCE)
 def test_the_reference_is_within_its_tolerance(built_fmus, name):
-    got, want = simulate_scenario(name, engine="reference").metrics, GOLDEN["reference"][name]
+    got, want = simulate(name, engine="reference").metrics, GOLDEN["reference"][name]
     assert got.keys() == want.keys()
     for key, value in want.items():  # rtol 1e-9 in the solver: 1e-6 on a metric is its noise, not a change
         if isinstance(value, float) and not isinstance(value, bool):

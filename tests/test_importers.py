@@ -15,7 +15,7 @@ from abs_cosim import System
 from abs_cosim.importers.container import export_container, run_container
 from abs_cosim.importers.fmpy_ssp import run_fmpy_ssp
 from abs_cosim.importers.libcosim import ImporterError, run_libcosim
-from abs_cosim.runner import execute, prepare
+from abs_cosim.simulation import prepare, simulate
 from abs_cosim.system import build_system
 
 STOP = 4.5  # s: panic-dry stops at 3.6 s; the importers without a stop condition run to here
@@ -36,7 +36,7 @@ def systems(built_fmus):
 
 @pytest.fixture(scope="module")
 def ours(systems):
-    return {alg: _distance(execute(s)) for alg, s in systems.items()}
+    return {alg: _distance(simulate(s)) for alg, s in systems.items()}
 
 
 @pytest.fixture(scope="module")
@@ -65,8 +65,8 @@ def test_the_gap_is_the_step_delay_and_shrinks_with_the_step(built_fmus):
     at once: a first-order difference in the step, which halves (at least) with the step."""
     gaps = []
     for h in (1e-3, 5e-4):
-        with build_system(prepare("panic-dry", algorithm="jacobi", step=h, stop_time=STOP)) as system:
-            gaps.append(abs(_distance(run_fmpy_ssp(system, stop_time=STOP)) - _distance(execute(system))))
+        with build_system(prepare("panic-dry", algorithm="jacobi", step_size=h, stop_time=STOP)) as system:
+            gaps.append(abs(_distance(run_fmpy_ssp(system, stop_time=STOP)) - _distance(simulate(system))))
     assert gaps[1] < 0.5 * gaps[0]
 
 

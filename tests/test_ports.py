@@ -9,7 +9,7 @@ from abs_cosim import master as master_module
 from abs_cosim.fmi import FmuError
 from abs_cosim.master import CoSimulation
 from abs_cosim.ports import InstanceIO
-from abs_cosim.runner import prepare
+from abs_cosim.simulation import prepare
 from abs_cosim.system import build_system
 
 

@@ -9,7 +9,7 @@ import pytest
 
 from abs_cosim.cli import main
 from abs_cosim.controllers import with_controller
-from abs_cosim.runner import simulate_scenario
+from abs_cosim import simulate
 from abs_cosim.loading import load
 from abs_cosim.scenario import ScenarioError
 from abs_cosim.system import build_system
@@ -47,8 +47,8 @@ def test_an_input_declared_open_runs_at_its_start_value(built_fmus, tmp_path):
         [simulation]
         open_inputs = ["abs.Tb_driver", "actuator.Tb_driver", "actuator.valve", "abs.z"]
     """)
-    wired = simulate_scenario("thesis-smc").metrics["stopping_distance_m"]
-    open_z = simulate_scenario(load(path)).metrics["stopping_distance_m"]
+    wired = simulate("thesis-smc").metrics["stopping_distance_m"]
+    open_z = simulate(load(path)).metrics["stopping_distance_m"]
     assert abs(open_z / wired - 1) > 1e-4  # why the check exists: z = 0 is another stop (+0.05 % here)
 
 
@@ -164,8 +164,6 @@ def test_a_binding_takes_the_sources_effective_value(built_fmus, tmp_path):
 
 
 def test_a_binding_follows_v0_from_the_command_line(built_fmus, tmp_path):
-    from abs_cosim.runner import set_initial_speed
-
     path = scenario_file(tmp_path, """
         extends = "thesis-pi"
         [components.abs]
@@ -175,8 +173,9 @@ def test_a_binding_follows_v0_from_the_command_line(built_fmus, tmp_path):
     """)
     with build_system(load(path)) as system:
         assert system.components["abs"].parameters["Tb_driver"] == 30.0
-        set_initial_speed(system, 25.0)
-        assert system.components["abs"].parameters["Tb_driver"] == 25.0
+        result = simulate(system, v0=25.0, stop_time=0.01, output=["abs.Tb_driver"])
+        assert result["abs.Tb_driver"][0] == 25.0  # what the controller ran with
+        assert system.components["abs"].parameters["Tb_driver"] == 30.0  # and the system as it was
 
 
 @pytest.mark.parametrize("params, message", [
@@ -223,8 +222,8 @@ def test_swapping_binds_the_car_and_gives_the_same_stop_as_copied_values(built_f
         resolved = dict(system.components["abs"].parameters)
     copied.components["abs"].parameters = resolved
     assert resolved["J"] == 1.7 and resolved["M"] == 415.0
-    a = simulate_scenario(swapped).metrics
-    b = simulate_scenario(copied).metrics
+    a = simulate(swapped).metrics
+    b = simulate(copied).metrics
     assert a["stopping_distance_m"] == b["stopping_distance_m"] and a["stop_time_s"] == b["stop_time_s"]
 
 

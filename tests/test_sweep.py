@@ -10,7 +10,7 @@ import time
 import pytest
 
 from abs_cosim.controllers import with_controller
-from abs_cosim.runner import simulate_scenario
+from abs_cosim import simulate
 from abs_cosim.loading import load
 from abs_cosim.scenario import ScenarioError
 from abs_cosim.sweep import METRICS, read_table, run_sweep
@@ -39,9 +39,9 @@ def test_dask_sweep_equals_the_cases_run_one_by_one(built_fmus, tmp_path):
     assert (summary.total, summary.ran, summary.failed, summary.skipped) == (8, 8, 0, 0), _errors(rows)
     assert len(rows) == 8 and len({r["worker"] for r in rows.values()}) == 2  # both workers took cases
     for case in grid.cases():
-        alone = simulate_scenario(with_controller(load("panic-dry"), case.values["controller"]),
-                                  changes={"car": {"v0": case.values["car.v0"]},
-                                           "actuator": {"tau": case.values["actuator.tau"]}}).metrics
+        alone = simulate(with_controller(load("panic-dry"), case.values["controller"]),
+                         start_values={"car": {"v0": case.values["car.v0"]},
+                                       "actuator": {"tau": case.values["actuator.tau"]}}).metrics
         row = rows[case.id]
         assert row["status"] == "ok" and row["controller"] == case.values["controller"]
         for m in METRICS:

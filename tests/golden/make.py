@@ -22,7 +22,7 @@ import scipy
 from abs_cosim import scenario
 from abs_cosim.compare import compare
 from abs_cosim.demo import RUNS
-from abs_cosim.runner import simulate_scenario
+from abs_cosim import simulate
 
 OUT = Path(__file__).with_name("metrics.json")
 # The reference engine (Radau on the stiff LuGre models) takes 10-50 s on the distributed tire, the panic
@@ -37,7 +37,7 @@ def digest(values) -> str:
 
 
 def cosim(name: str) -> dict:
-    r = simulate_scenario(name)
+    r = simulate(name)
     return {"metrics": r.metrics, "time": digest(r.time),
             "signals": {k: digest(v) for k, v in r.signals.items()}}
 
@@ -50,7 +50,7 @@ def golden() -> dict:
     return {"environment": {"python": platform.python_version(), "numpy": np.__version__,
                             "scipy": scipy.__version__},
             "cosim": {name: cosim(name) for name in scenario.available()},
-            "reference": {name: simulate_scenario(name, engine="reference").metrics for name in REFERENCE},
+            "reference": {name: simulate(name, engine="reference").metrics for name in REFERENCE},
             "demo": {name: demo_rows(name, v0) for name, v0 in DEMO}}
 
 

@@ -112,26 +112,12 @@ def first_sentence(text: str) -> str:
     return text
 
 
-METRIC_LABELS = (
-    ("stopping_distance_m", "stopping distance", "m", ".2f"),
-    ("stop_time_s", "stop time", "s", ".3f"),
-    ("peak_torque_Nm", "peak brake torque", "N m", ".0f"),
-    ("max_decel_g", "peak deceleration", "g", ".3f"),
-    ("mean_decel_g", "mean deceleration", "g", ".3f"),
-    ("mu_utilization", "friction utilisation", "", ".3f"),
-    ("slip_rms_error", "slip RMS error to lambda*", "", ".4f"),
-    ("locked_time_s", "time locked (lambda > 0.95)", "s", ".3f"),
-    ("v_end_mps", "speed at the end", "m/s", ".3f"),
-    ("t_end_s", "end of run", "s", ".3f"),
-)
+def format_metrics(values: dict) -> str:
+    """The run's metrics as the aligned list ``abs-cosim run`` prints (every entry of metrics.METRICS)."""
+    from .metrics import METRICS
 
-
-def format_metrics(metrics: dict) -> str:
-    lines = []
-    for key, label, unit, fmt in METRIC_LABELS:
-        if metrics.get(key) is not None:
-            lines.append(f"  {label:<30} {format(metrics[key], fmt):>10} {unit}")
-    return "\n".join(lines)
+    return "\n".join(f"  {m.label:<30} {format(values[m.key], m.format):>10} {m.unit}"
+                     for m in METRICS if values.get(m.key) is not None)
 
 
 def _run(args) -> int:

@@ -18,15 +18,9 @@ from .simulation import prepare, simulate
 from .system import build_system
 from .tables import text_table
 
-COLUMNS = (
-    ("stopping_distance_m", "distance [m]", ".2f"),
-    ("stop_time_s", "time [s]", ".3f"),
-    ("peak_torque_Nm", "peak torque [N m]", ".0f"),
-    ("mean_decel_g", "mean decel [g]", ".3f"),
-    ("mu_utilization", "mu used", ".3f"),
-    ("slip_rms_error", "slip RMS to lambda*", ".3f"),
-    ("locked_time_s", "locked [s]", ".3f"),
-)
+#: the metrics the comparison table shows (metrics.METRICS gives headings, units and digits)
+COLUMNS = metrics.select("stopping_distance_m", "stop_time_s", "peak_torque_Nm", "mean_decel_g", "mu_utilization",
+                         "slip_rms_error", "locked_time_s")
 
 
 @dataclass
@@ -49,9 +43,9 @@ class Comparison:
         return [{"controller": e.name, "label": e.label, **e.result.metrics} for e in self.entries]
 
     def table(self, markdown: bool = False) -> str:
-        heads = ["controller"] + [h for _, h, _ in COLUMNS]
-        body = [[e.label] + [format(e.result.metrics[k], f) if e.result.metrics.get(k) is not None else "–"
-                             for k, _, f in COLUMNS] for e in self.entries]
+        heads = ["controller"] + [m.heading for m in COLUMNS]
+        body = [[e.label] + [format(e.result.metrics[m.key], m.table_format) if e.result.metrics.get(m.key) is not None
+                             else "–" for m in COLUMNS] for e in self.entries]
         if markdown:
             lines = ["| " + " | ".join(heads) + " |", "|" + "---|" * len(heads)]
             return "\n".join(lines + ["| " + " | ".join(r) + " |" for r in body])

@@ -21,12 +21,58 @@ with the tire's parameters.
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 
 from abs_physics.peak import peak
 
 from .mu_slip import reference_curve
 from .roles import DEFAULT_STOP_SPEED, LOCKED_SLIP, find
+
+
+class Metric(NamedTuple):
+    """How a metric is shown: ``label`` in a list (``abs-cosim run``), ``column`` as a table heading
+    (``abs-cosim compare``), ``format`` its digits (``column_format`` where a table shows fewer)."""
+
+    key: str
+    label: str
+    column: str
+    unit: str
+    format: str
+    column_format: str | None = None
+
+    @property
+    def heading(self) -> str:
+        """A table's column heading: "distance [m]"."""
+        return f"{self.column} [{self.unit}]" if self.unit else self.column
+
+    @property
+    def table_format(self) -> str:
+        return self.column_format or self.format
+
+
+#: every number ``compute`` gives, in the order the commands show them (besides the flag ``stopped``)
+METRICS = (
+    Metric("stopping_distance_m", "stopping distance", "distance", "m", ".2f"),
+    Metric("stop_time_s", "stop time", "time", "s", ".3f"),
+    Metric("peak_torque_Nm", "peak brake torque", "peak torque", "N m", ".0f"),
+    Metric("max_decel_g", "peak deceleration", "peak decel", "g", ".3f"),
+    Metric("mean_decel_g", "mean deceleration", "mean decel", "g", ".3f"),
+    Metric("mu_utilization", "friction utilisation", "mu used", "", ".3f"),
+    Metric("slip_rms_error", "slip RMS error to lambda*", "slip RMS to lambda*", "", ".4f", ".3f"),
+    Metric("locked_time_s", "time locked (lambda > 0.95)", "locked", "s", ".3f"),
+    Metric("v_end_mps", "speed at the end", "end speed", "m/s", ".3f"),
+    Metric("t_end_s", "end of run", "end", "s", ".3f"),
+)
+BY_KEY = {m.key: m for m in METRICS}
+#: what ``compute`` gives besides the numbers: whether the run reached its stop condition
+FLAGS = ("stopped",)
+
+
+def select(*keys: str) -> tuple[Metric, ...]:
+    """The table's entries for these keys, in the order given."""
+    return tuple(BY_KEY[k] for k in keys)
 
 
 def signals_needed(system) -> list[str]:

@@ -25,10 +25,11 @@ from pathlib import Path
 
 import numpy as np
 
+from . import metrics
 from .sweep_grid import CONTROLLER_KEY, Grid
 
-METRICS = ("stopping_distance_m", "stop_time_s", "peak_torque_Nm", "max_decel_g", "mean_decel_g",
-           "mu_utilization", "slip_rms_error", "locked_time_s", "v_end_mps", "t_end_s")
+#: the table's metric columns: every number metrics.compute gives (metrics.METRICS)
+METRICS = tuple(m.key for m in metrics.METRICS)
 TABLE = "cases.parquet"
 
 
@@ -296,12 +297,13 @@ def table_text(out: Path, limit: int = 40) -> str:
         return "(no cases)"
     df = df.sort_values("index")
     keys = [c for c in df.columns if c not in ("case_id", "index", "status", "error", "worker", "wall_s", "rss_mb")
-            and c not in METRICS and c != "stopped"]
-    lines = ["  ".join([f"{'#':>4}"] + [f"{k:>20}" for k in keys] + [f"{'distance [m]':>12}", "status"])]
+            and c not in METRICS + metrics.FLAGS]
+    distance = metrics.BY_KEY["stopping_distance_m"]
+    lines = ["  ".join([f"{'#':>4}"] + [f"{k:>20}" for k in keys] + [f"{distance.heading:>12}", "status"])]
     for _, r in df.head(limit).iterrows():
         cells = [f"{int(r['index']):>4}"] + [f"{_fmt(r[k]):>20}" for k in keys]
         dist = r["stopping_distance_m"]
-        cells += [f"{dist:>12.2f}" if r["status"] == "ok" and dist == dist else f"{'-':>12}",
+        cells += [f"{format(dist, distance.format):>12}" if r["status"] == "ok" and dist == dist else f"{'-':>12}",
                   r["status"] if r["status"] == "ok" else f"failed: {r['error']}"]
         lines.append("  ".join(cells))
     if len(df) > limit:

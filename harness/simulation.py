@@ -118,9 +118,8 @@ def _run(system: System, *, engine, start_values, v0, output, relative_tolerance
     """Run a built system with the changes applied, measured with them, and then restored."""
     saved = {name: (dict(comp.parameters), dict(comp.bindings)) for name, comp in system.components.items()}
     try:
-        changed = _apply(system, start_values, v0)
-        result = _engine_run(system, engine, list(output), relative_tolerance, validate, progress,
-                             co_simulation, changed)
+        _apply(system, start_values, v0)
+        result = _engine_run(system, engine, list(output), relative_tolerance, validate, progress, co_simulation)
         result.metrics = metrics.compute(result, system)  # with the parameters the run used
         return result
     finally:
@@ -128,9 +127,8 @@ def _run(system: System, *, engine, start_values, v0, output, relative_tolerance
             system.components[name].parameters, system.components[name].bindings = parameters, bindings
 
 
-def _apply(system: System, start_values, v0) -> bool:
-    """Set the start values and v0 on the components, resolve the bindings again and check; whether
-    anything changed."""
+def _apply(system: System, start_values, v0) -> None:
+    """Set the start values and v0 on the components, resolve the bindings again and check."""
     for comp, values in (start_values or {}).items():
         if comp not in system.components:
             raise ScenarioError(f"start value for unknown component {comp!r}; components: "
@@ -150,15 +148,13 @@ def _apply(system: System, start_values, v0) -> bool:
             raise ScenarioError(f"--v0: scenario {system.scenario.name} has no vehicle with a v0 parameter")
         car.bindings.pop("v0", None)
         car.parameters["v0"] = float(v0)
-    if not start_values and v0 is None:
-        return False
-    resolve_bindings(system)  # a parameter bound to a changed one follows it
-    check_system(system)      # names, causality, types and preset overrides, as when it was built
-    return True
+    if start_values or v0 is not None:
+        resolve_bindings(system)  # a parameter bound to a changed one follows it
+        check_system(system)      # names, causality, types and preset overrides, as when it was built
 
 
 def _engine_run(system: System, engine: str, output: list, relative_tolerance, validate: bool, progress,
-                co_simulation, changed: bool) -> Result:
+                co_simulation) -> Result:
     needed = list(dict.fromkeys(output + metrics.signals_needed(system)))
     instances = check_parameters(system) if validate else {}
     try:
@@ -173,21 +169,20 @@ def _engine_run(system: System, engine: str, output: list, relative_tolerance, v
         if engine == "reference":
             rtol = {} if relative_tolerance is None else {"rtol": relative_tolerance}
             return Reference(system, needed, **rtol).run(progress=progress)
-        return _run_importer(system, engine, output, changed)
+        return _run_importer(system, engine, output)
     finally:
         for inst in instances.values():
             inst.free()
 
 
-def _run_importer(system: System, engine: str, output: list, changed: bool) -> Result:
+def _run_importer(system: System, engine: str, output: list) -> Result:
     """The system in another importer; its failure as SimulationError."""
     from .importers.container import run_container
     from .importers.fmpy_ssp import run_fmpy_ssp
     from .importers.libcosim import ImporterError, run_libcosim
 
     source = system.scenario.source
-    # an SSP given and unchanged: those importers read it; changed, they read the system's own export
-    ssp = Path(source) if source.endswith(".ssp") and not changed else None
+    ssp = Path(source) if source.endswith(".ssp") else None  # an SSP given: those importers read it
     if output:  # the importers record the metrics' signals and the scenario's record list
         scenario = system.scenario.copy()
         scenario.record = list(dict.fromkeys(list(scenario.record) + output))

@@ -98,3 +98,15 @@ def test_a_reused_co_simulation_gives_the_same_numbers(built_fmus):
     assert runs[0].metrics == runs[2].metrics and runs[1].metrics == fresh.metrics
     with pytest.raises(ValueError, match="co_simulation"):
         simulate("panic-dry", co_simulation=master)
+
+
+def test_an_ssp_run_by_another_importer_takes_v0(built_fmus, tmp_path):
+    """An .ssp given to another importer: the archive's FMU copies start at the system's values, v0 too."""
+    from abs_cosim.ssp_export import export_ssp
+
+    with System.load("panic-dry") as system:
+        path = export_ssp(system, tmp_path / "panic_dry.ssp")
+    as_is = simulate(str(path), engine="fmpy-ssp", stop_time=0.2)
+    slower = simulate(str(path), engine="fmpy-ssp", stop_time=0.2, v0=20.0)
+    assert as_is["car.v"][0] == 30.0 and slower["car.v"][0] == 20.0
+    assert slower.metrics["stopping_distance_m"] < as_is.metrics["stopping_distance_m"]

@@ -1,8 +1,8 @@
 """The abs-cosim command line.
 
     abs-cosim demo [--out DIR]
-    abs-cosim run SCENARIO [--v0 V] [--step H] [--engine cosim|reference] [--out DIR] [--json]
-    abs-cosim compare SCENARIO [--controllers LIST] [--out DIR] [--json]
+    abs-cosim run SCENARIO [--v0 V] [--step H] [--stop-time T] [--engine ENGINE] [--algorithm A] [--out DIR] [--json]
+    abs-cosim compare SCENARIO [--controllers NAME ...] [--v0 V] [--step H] [--engine ENGINE] [--out DIR] [--json]
     abs-cosim scenarios [--json]
     abs-cosim mu-slip [--tire NAME] [--preset NAME] [--theta T] [--v V ...] [--json] [--plot FILE.png] [--compare]
     abs-cosim build [--dest DIR] [--force] [MODEL ...]
@@ -14,7 +14,8 @@
     abs-cosim report [--out DIR] [--only PART ...] [--skip PART ...] [--quick] [--json]
 
 A user mistake prints one line ``abs-cosim: error: ...`` on stderr and exits
-with status 2; nothing is ever reported as a traceback.
+with status 2; a run that fails (SimulationError, ImporterError) one line and status 1 (what it
+computed is kept on disk); an interrupt status 130. Nothing is ever reported as a traceback.
 """
 
 from __future__ import annotations
@@ -33,9 +34,74 @@ class UsageError(Exception):
     """A command-line mistake; its message is printed as one line."""
 
 
+#: the messages our argument types refused a value with: shown as they are, without argparse's prefix
+_OWN_MESSAGES: set[str] = set()
+
+
 class _Parser(argparse.ArgumentParser):
     def error(self, message):  # one line, no usage dump
+        prefix, _, rest = message.partition(": ")
+        if prefix.startswith("argument ") and rest in _OWN_MESSAGES:  # "argument --engine: engine = ..."
+            raise UsageError(rest)
         raise UsageError(f"{message} (see '{self.prog} --help')")
+
+
+def checked(name: str, check):
+    """An argparse type from one of our checks (text -> value): a value it refuses is our one-line
+    message (ParameterError, UsageError), not argparse's "invalid choice"."""
+    def parse(text):
+        try:
+            return check(text)
+        except (ParameterError, UsageError) as err:
+            _OWN_MESSAGES.add(str(err))
+            raise argparse.ArgumentTypeError(str(err)) from None
+
+    parse.__name__ = name
+    return parse
+
+
+def choice(name: str, options):
+    """An argparse type: one of ``options``, else "name = 'x' is not a known value: allowed one of ..."."""
+    from abs_physics.errors import require_choice
+
+    return checked(name, lambda text: require_choice(name, text, tuple(options)))
+
+
+def one_of(options) -> str:
+    """A metavar that shows the allowed values in --help."""
+    return "{" + ",".join(options) + "}"
+
+
+def positive(name: str):
+    """An argparse type: a float > 0 ("v0 = -3 is out of range: allowed (0, inf)"); not a number is
+    argparse's own "invalid float value: 'x'"."""
+    from abs_physics.errors import require_range
+
+    return checked("float", lambda text: require_range(name, float(text), 0.0, None, lo_open=True))
+
+
+def _controller(name: str) -> str:
+    from .compare import check_controller  # (compare draws: matplotlib only when it is used)
+
+    return check_controller(name)
+
+
+def _part(name: str) -> str:
+    from . import report
+
+    if name not in report.NAMES:
+        raise UsageError(f"part {name!r}: allowed {', '.join(report.NAMES)}")
+    return name
+
+
+def _check_list(text: str) -> tuple[str, ...]:
+    from .conformance.checks import CHECKS
+
+    checks = tuple(text.split(","))
+    unknown = [c for c in checks if c not in CHECKS]
+    if unknown:
+        raise UsageError(f"--checks: unknown check {', '.join(unknown)}; allowed: {', '.join(CHECKS)}")
+    return checks
 
 
 def _mu_slip(args) -> int:
@@ -123,23 +189,21 @@ def format_metrics(values: dict) -> str:
 def _run(args) -> int:
     from . import metrics, plots
     from .master import SimulationError
-    from .progress import Progress
+    from .progress import progress
     from .simulation import prepare, simulate
     from .system import build_system
 
     name = args.scenario
     out = args.out or Path("results") / (Path(name).stem + ("" if args.engine == "cosim" else f"-{args.engine}"))
     sc = prepare(name, step_size=args.step, stop_time=args.stop_time, algorithm=args.algorithm)
-    progress = Progress(f"{Path(name).stem} ({args.engine})", enabled=None if not args.json else False)
     with build_system(sc) as system:
         try:
-            result = simulate(system, engine=args.engine, v0=args.v0, progress=progress)
+            with progress(f"{Path(name).stem} ({args.engine})", quiet=args.json) as bar:
+                result = simulate(system, engine=args.engine, v0=args.v0, progress=bar)
         except SimulationError as err:  # what was computed stays on disk; main names the file
-            progress.close()
             if err.result is not None:
                 err.written = err.result.write(out)["results"]
             raise
-        progress.close()
         result.files = dict(result.write(out), figures=[])
         if not args.no_plots:
             result.files["figures"] = plots.stop_figures(result, system, out, metrics.reference_slip(result, system))
@@ -166,11 +230,11 @@ def _jsonable(value):
 
 def _compare(args) -> int:
     from . import compare as comparing
-    from .progress import Progress
+    from .progress import progress
 
-    progress = Progress(f"{Path(args.scenario).stem}: controllers", enabled=None if not args.json else False)
-    comparison = comparing.compare(args.scenario, args.controllers, engine=args.engine, v0=args.v0,
-                                   step=args.step, progress=progress)
+    with progress(f"{Path(args.scenario).stem}: controllers", quiet=args.json) as bar:
+        comparison = comparing.compare(args.scenario, args.controllers, engine=args.engine, v0=args.v0,
+                                       step=args.step, progress=bar)
     out = args.out or Path("results") / f"{Path(args.scenario).stem}-compare"
     written = comparing.write(comparison, out)
     if args.json:
@@ -184,9 +248,10 @@ def _compare(args) -> int:
 
 def _demo(args) -> int:
     from . import demo
-    from .progress import Progress
+    from .progress import progress
 
-    report = demo.run(args.out, progress=Progress("controllers"))
+    with progress("controllers") as bar:
+        report = demo.run(args.out, progress=bar)
     print(f"report written to {report}")
     return 0
 
@@ -194,9 +259,6 @@ def _demo(args) -> int:
 def _report(args) -> int:
     from . import report
 
-    for name in list(args.only or []) + list(args.skip or []):
-        if name not in report.NAMES:
-            raise UsageError(f"part {name!r}: allowed {', '.join(report.NAMES)}")
     try:
         path, results = report.make_report(args.out, args.only, args.skip or (), args.quick,
                                            echo=None if args.json else print)
@@ -276,17 +338,14 @@ def _validate_ssp(args) -> int:
 def _validate(args) -> int:
     from .build import DEFAULT_DEST, build_all
     from .conformance.checks import CHECKS, as_json, run_checks, table
-    from .progress import Progress
+    from .progress import progress
 
     archives = [f for f in args.fmus if f.lower().endswith(".ssp")]
     if archives:  # an SSP archive: which importer would see which values (validate-ssp)
         if len(args.fmus) != 1 or args.checks or args.keep:
             raise UsageError("validate FILE.ssp takes one .ssp file and --json only (FMUs are checked apart)")
         return _validate_ssp(argparse.Namespace(ssp=archives[0], json=args.json))
-    checks = tuple(args.checks.split(",")) if args.checks else CHECKS
-    unknown = [c for c in checks if c not in CHECKS]
-    if unknown:
-        raise UsageError(f"--checks: unknown check {', '.join(unknown)}; allowed: {', '.join(CHECKS)}")
+    checks = args.checks or CHECKS
     if args.fmus:
         fmus = [Path(f) for f in args.fmus]
         missing = [str(f) for f in fmus if not f.is_file()]
@@ -297,9 +356,8 @@ def _validate(args) -> int:
         fmus = sorted(DEFAULT_DEST.glob("*.fmu"))
         if not fmus:
             raise UsageError(f"no FMUs in {DEFAULT_DEST}")
-    progress = Progress("validate", enabled=None if not args.json else False)
-    results = run_checks(fmus, checks, work=args.keep, progress=progress)
-    progress.close()
+    with progress("validate", quiet=args.json) as bar:
+        results = run_checks(fmus, checks, work=args.keep, progress=bar)
     if args.json:
         print(json.dumps(as_json(results), indent=2))
     else:
@@ -311,7 +369,7 @@ def _validate(args) -> int:
 
 def _sweep(args) -> int:
     from . import sweep, sweep_grid
-    from .progress import Progress
+    from .progress import progress
 
     if args.list:
         for name, path in sweep_grid.available().items():
@@ -324,16 +382,14 @@ def _sweep(args) -> int:
         raise UsageError(f"--workers = {args.workers}: allowed 0 (here, no Dask) or more")
     grid = sweep_grid.load(args.grid)
     out = args.out or Path("results") / "sweeps" / grid.name
-    progress = Progress(f"sweep {grid.name}", enabled=None if not args.json else False)
     try:
-        summary = sweep.run_sweep(grid, out, workers=args.workers, scheduler=args.scheduler, progress=progress)
+        with progress(f"sweep {grid.name}", quiet=args.json) as bar:
+            summary = sweep.run_sweep(grid, out, workers=args.workers, scheduler=args.scheduler, progress=bar)
     except KeyboardInterrupt:
-        progress.close()
         table = sweep.read_table(out)
         print(f"abs-cosim: sweep interrupted; {0 if table is None else table.num_rows} cases recorded in "
               f"{Path(out) / sweep.TABLE}; run the same command again to resume", file=sys.stderr)
         return 130
-    progress.close()
     if args.json:
         print(json.dumps(summary.as_dict(), indent=2))
         return 0
@@ -344,132 +400,156 @@ def _sweep(args) -> int:
     return 0
 
 
-def make_parser() -> argparse.ArgumentParser:
-    from .build import add_arguments as add_build_arguments
-    from .mu_slip import TABLE_4_3_SPEEDS, TIRES
+def _parents() -> dict[str, argparse.ArgumentParser]:
+    """The options several commands share, each declared once."""
+    from .simulation import ENGINES
 
+    def parent():
+        return argparse.ArgumentParser(add_help=False)
+
+    json_ = parent()
+    json_.add_argument("--json", action="store_true", help="print JSON on stdout (and no progress)")
+    scenario = parent()
+    scenario.add_argument("scenario", help="a shipped scenario (see 'abs-cosim scenarios'), a .toml or an .ssp file")
+    settings = parent()
+    settings.add_argument("--v0", type=positive("v0"), metavar="V", help="initial speed [m/s]")
+    settings.add_argument("--step", type=positive("step"), metavar="H",
+                          help="base communication step [s] (default: the scenario's)")
+    settings.add_argument("--engine", type=choice("engine", ENGINES), default="cosim", metavar=one_of(ENGINES),
+                          help="cosim (our master, default), reference (one stiff ODE), or another importer of the "
+                               "same FMUs: libcosim, fmpy-ssp (fmpy.ssp.simulate_ssp), container")
+    return {"json": json_, "scenario": scenario, "settings": settings}
+
+
+def out_option(default_text: str, default: Path | None = None) -> argparse.ArgumentParser:
+    """--out, the one definition; each command says its default."""
+    p = argparse.ArgumentParser(add_help=False)
+    p.add_argument("--out", type=Path, default=default, metavar="DIR", help=f"output folder (default: {default_text})")
+    return p
+
+
+def make_parser() -> argparse.ArgumentParser:
+    from . import report
+    from .build import add_arguments as add_build_arguments
+    from .conformance.checks import CHECKS
+    from .controllers import CONTROLLERS
+    from .mu_slip import TABLE_4_3_SPEEDS, TIRES
+    from .scenario import ALGORITHMS
+
+    P = _parents()
     parser = _Parser(prog="abs-cosim", description="Antilock-braking simulation from FMI 2.0 FMUs.")
     parser.add_argument("--version", action="version", version=f"abs-cosim {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
 
-    p = sub.add_parser("mu-slip", help="peak friction table (Table 4.3) and mu-slip curves of a tire",
+    p = sub.add_parser("mu-slip", parents=[P["json"]], help="peak friction table (Table 4.3) and mu-slip curves of a tire",
                        description="Peak adhesion mu_max and the slip at the peak for a tire model "
-                                   "(Table 4.3), with the mu-slip family (Fig. 4.10).")
-    p.add_argument("--tire", default="lugre-steady", help=f"tire model: {', '.join(TIRES)} (default lugre-steady)")
+                                   "(Table 4.3), with the mu-slip family (Fig. 4.10); --json: a list of "
+                                   "{v, mu_peak, slip_peak}.")
+    p.add_argument("--tire", type=choice("tire", TIRES), default="lugre-steady", metavar=one_of(TIRES),
+                   help="tire model (default lugre-steady)")
     p.add_argument("--preset", help="parameter preset (default: the tire's, e.g. table-4.2)")
     p.add_argument("--theta", type=float, default=1.0, help="road factor theta > 0 (default 1)")
     p.add_argument("--v", type=float, nargs="+", default=list(TABLE_4_3_SPEEDS), metavar="V",
                    help="speeds in m/s (default: Table 4.3's 30 26 22 18 14 10)")
     p.add_argument("--slip-max", type=float, default=1.0, help="upper slip bound of the search (default 1)")
     p.add_argument("--cells", type=int, default=200, help="patch cells for lugre-distributed (default 200)")
-    p.add_argument("--json", action="store_true", help="print a JSON list of {v, mu_peak, slip_peak}")
     p.add_argument("--plot", metavar="FILE.png", help="draw the mu-lambda family into FILE.png")
     p.add_argument("--compare", action="store_true",
                    help="also compare LuGre steady state with the Magic Formula at 20 m/s (Fig. 3.4)")
     p.set_defaults(run=_mu_slip)
 
-    p = sub.add_parser("run", help="simulate a scenario: results.csv, metrics.json and figures",
+    p = sub.add_parser("run", parents=[P["scenario"], P["settings"], out_option("results/SCENARIO[-ENGINE]"),
+                                       P["json"]],
+                       help="simulate a scenario: results.csv, metrics.json and figures",
                        description="Simulate a braking scenario by co-simulation of its FMUs (or with the "
                                    "monolithic reference solver) and write results.csv, metrics.json and the "
                                    "thesis's figure set.")
-    p.add_argument("scenario", help="a shipped scenario (see 'abs-cosim scenarios'), a .toml or an .ssp file")
-    p.add_argument("--v0", type=float, help="initial speed [m/s]")
-    p.add_argument("--step", type=float, help="base communication step [s] (default: the scenario's)")
-    p.add_argument("--stop-time", type=float, help="stop time [s] (default: the scenario's)")
-    p.add_argument("--engine", default="cosim",
-                   help="cosim (our master, default), reference (one stiff ODE), or another importer of the "
-                        "same FMUs: libcosim, fmpy-ssp (fmpy.ssp.simulate_ssp), container")
-    p.add_argument("--algorithm", help="gauss-seidel or jacobi (default: the scenario's)")
-    p.add_argument("--out", type=Path, help="output folder (default: results/SCENARIO)")
-    p.add_argument("--json", action="store_true", help="print the metrics as JSON")
+    p.add_argument("--stop-time", type=float, metavar="T", help="stop time [s] (default: the scenario's)")
+    p.add_argument("--algorithm", type=choice("algorithm", ALGORITHMS), metavar=one_of(ALGORITHMS),
+                   help="the master's algorithm (default: the scenario's)")
     p.add_argument("--no-plots", action="store_true", help="skip the figures")
     p.set_defaults(run=_run)
 
-    p = sub.add_parser("compare", help="every ABS controller (and none) on one scenario",
-                       description="Run a scenario with each ABS controller swapped in: a metrics table "
-                                   "(terminal and markdown) and overlay plots of speed, slip, torque, distance.")
-    p.add_argument("scenario", help="a shipped scenario or a .toml file (it must have an ABS controller)")
-    p.add_argument("--controllers", nargs="+", metavar="NAME",
-                   help="scenario (as shipped), none, pi, pi-as-coded, smc, rule-based, bang-bang "
-                        "(default: scenario none pi smc rule-based bang-bang)")
-    p.add_argument("--v0", type=float, help="initial speed [m/s]")
-    p.add_argument("--step", type=float, help="base communication step [s]")
-    p.add_argument("--engine", default="cosim", help="cosim (default) or reference")
-    p.add_argument("--out", type=Path, help="output folder (default: results/SCENARIO-compare)")
-    p.add_argument("--json", action="store_true", help="print the metrics as JSON")
+    controllers = ("scenario", *CONTROLLERS)
+    p = sub.add_parser("compare", parents=[P["scenario"], P["settings"], out_option("results/SCENARIO-compare"),
+                                           P["json"]],
+                       help="every ABS controller (and none) on one scenario",
+                       description="Run a scenario (it must have an ABS controller) with each ABS controller "
+                                   "swapped in: a metrics table (terminal and markdown) and overlay plots of speed, "
+                                   "slip, torque, distance.")
+    p.add_argument("--controllers", nargs="+", type=checked("controllers", _controller),
+                   metavar=(one_of(controllers), "NAME"),
+                   help="scenario: as shipped (default: scenario none pi smc rule-based bang-bang)")
     p.set_defaults(run=_compare)
 
-    p = sub.add_parser("demo", help="the main job: controllers compared on the thesis's PI stop and a wet panic stop",
+    p = sub.add_parser("demo", parents=[out_option("results/demo", Path("results/demo"))],
+                       help="the main job: controllers compared on the thesis's PI stop and a wet panic stop",
                        description="Compare every controller on thesis-pi (30 m/s) and panic-wet and write a "
                                    "report (markdown and PNGs).")
-    p.add_argument("--out", type=Path, default=Path("results/demo"), help="output folder (default: results/demo)")
     p.set_defaults(run=_demo)
 
-    p = sub.add_parser("report", help="regenerate every table and figure of the docs into one markdown report",
+    p = sub.add_parser("report", parents=[out_option("results/report", Path("results/report")), P["json"]],
+                       help="regenerate every table and figure of the docs into one markdown report",
                        description="Run the repository's study and benchmark scripts into OUT/pages/ and write "
                                    "OUT/report.md: thesis reproduction, controller comparison, robustness, "
                                    "importers, sweeps and benchmarks (about 25 minutes on 2 cores; --quick: about 10).")
-    p.add_argument("--out", type=Path, default=Path("results/report"), help="output folder (default: results/report)")
-    p.add_argument("--only", nargs="+", metavar="PART", help="only these parts (comparison, reproduction, open-loop, "
-                                                             "robustness, importers, sweeps, benchmarks)")
-    p.add_argument("--skip", nargs="+", metavar="PART", help="all parts but these")
+    parts = checked("part", _part)
+    p.add_argument("--only", nargs="+", type=parts, metavar=(one_of(report.NAMES), "PART"), help="only these parts")
+    p.add_argument("--skip", nargs="+", type=parts, metavar=(one_of(report.NAMES), "PART"), help="all parts but these")
     p.add_argument("--quick", action="store_true", help="the benchmarks at a reduced size")
-    p.add_argument("--json", action="store_true", help="print the parts' outcome as JSON")
     p.set_defaults(run=_report)
 
-    p = sub.add_parser("scenarios", help="list the shipped scenarios")
-    p.add_argument("--json", action="store_true", help="print them as JSON")
+    p = sub.add_parser("scenarios", parents=[P["json"]], help="list the shipped scenarios")
     p.set_defaults(run=_scenarios)
 
-    p = sub.add_parser("export-ssp", help="write a scenario as an SSP 1.0 archive (SystemStructure.ssd + FMUs)",
+    p = sub.add_parser("export-ssp", parents=[P["scenario"]],
+                       help="write a scenario as an SSP 1.0 archive (SystemStructure.ssd + FMUs)",
                        description="Write a scenario as an SSP 1.0 archive: SystemStructure.ssd with components, "
                                    "typed connectors with units, connections and parameter bindings, and the FMUs "
                                    "under resources/, each component's copy starting at its values (for importers "
                                    "that ignore the bindings: FMPy simulate_ssp, ecospy). 'abs-cosim run FILE.ssp' "
                                    "runs it back.")
-    p.add_argument("scenario", help="a shipped scenario, a .toml or an .ssp file")
     p.add_argument("-o", "--output", type=Path, required=True, metavar="FILE.ssp", help="the archive to write")
     p.set_defaults(run=_export_ssp)
 
-    p = sub.add_parser("export-container", help="the whole system as one FMU (FMU Manipulation Toolbox container)",
+    p = sub.add_parser("export-container", parents=[P["scenario"]],
+                       help="the whole system as one FMU (FMU Manipulation Toolbox container)",
                        description="Build one FMI 2.0 FMU of a scenario's whole system with FMU Manipulation "
                                    "Toolbox, from its SSP: the FMUs embedded, connected and parameterised, "
                                    "stepped in Gauss-Seidel order at the scenario's step.")
-    p.add_argument("scenario", help="a shipped scenario, a .toml or an .ssp file")
     p.add_argument("-o", "--output", type=Path, required=True, metavar="FILE.fmu", help="the FMU to write")
     p.set_defaults(run=_export_container)
 
-    p = sub.add_parser("validate", help="conformance and portability checks of FMUs, a pass/fail table",
+    p = sub.add_parser("validate", parents=[P["json"]], help="conformance and portability checks of FMUs, a pass/fail table",
                        description="Run every check on the given FMUs (default: all of dist/): fmpy validate, "
                                    "fmutool -check, fmpy simulate, a C host without Python (normal and bare PATH), "
                                    "libcosim, an FMI Cross-Check folder, the documentation. Exit status 1 if any "
                                    "check fails.")
     p.add_argument("fmus", nargs="*", metavar="FMU",
                    help="FMU files (default: dist/*.fmu, built if needed); one .ssp file: see validate-ssp")
-    p.add_argument("--checks", metavar="LIST", help="comma-separated subset of the checks")
+    p.add_argument("--checks", type=checked("checks", _check_list), metavar=one_of(CHECKS) + "[,...]",
+                   help="comma-separated subset of the checks")
     p.add_argument("--keep", type=Path, metavar="DIR", help="keep the cross-check folders in DIR")
-    p.add_argument("--json", action="store_true", help="print the results as JSON")
     p.set_defaults(run=_validate)
 
-    p = sub.add_parser("validate-ssp", help="which importer of an SSP archive would see which parameter values",
+    p = sub.add_parser("validate-ssp", parents=[P["json"]],
+                       help="which importer of an SSP archive would see which parameter values",
                        description="For every parameter the SSD binds: its binding, the FMU's start value, and "
                                    "what importers that read the bindings (abs-cosim, libcosim) and that ignore "
                                    "them (FMPy simulate_ssp, ecospy) would run with. Exit status 1 if an importer "
                                    "that ignores the bindings would see another value.")
     p.add_argument("ssp", metavar="FILE.ssp", help="the archive")
-    p.add_argument("--json", action="store_true", help="print the report as JSON")
     p.set_defaults(run=_validate_ssp)
 
-    p = sub.add_parser("sweep", help="run a grid of cases (full factorial or Monte Carlo) on Dask",
+    p = sub.add_parser("sweep", parents=[out_option("results/sweeps/GRID"), P["json"]],
+                       help="run a grid of cases (full factorial or Monte Carlo) on Dask",
                        description="Run a sweep grid: every combination of the [grid] values and [random] "
                                    "draws, on a Dask LocalCluster of process workers (or an existing cluster), "
                                    "results streamed to OUT/cases.parquet, resumable, with summary plots.")
     p.add_argument("grid", nargs="?", help="a sweep grid .toml, or a shipped one (see --list)")
     p.add_argument("--workers", type=int, default=2, help="local worker processes (default 2; 0: no Dask)")
     p.add_argument("--scheduler", metavar="ADDR", help="an existing Dask scheduler, e.g. tcp://host:8786")
-    p.add_argument("--out", type=Path, help="output folder (default: results/sweeps/GRID)")
     p.add_argument("--list", action="store_true", help="list the shipped grids")
-    p.add_argument("--json", action="store_true", help="print a JSON summary")
     p.set_defaults(run=_sweep)
 
     p = sub.add_parser("build", help="build the FMUs into dist/ (same as build_fmu.py)")
@@ -482,6 +562,7 @@ def main(argv=None) -> int:
     from .build import BuildError
     from .scenario import ScenarioError
     from .fmi import FmuError
+    from .importers.libcosim import ImporterError
     from .master import SimulationError
 
     try:
@@ -496,6 +577,9 @@ def main(argv=None) -> int:
     except SimulationError as err:  # a run that failed; what it computed is on disk if a command wrote it
         print(f"abs-cosim: error: {err}" + (f"; partial results in {err.written}" if err.written else ""),
               file=sys.stderr)
+        return 1
+    except ImporterError as err:  # another importer failed to run what we gave it
+        print(f"abs-cosim: error: {err}", file=sys.stderr)
         return 1
     except KeyboardInterrupt:
         print("abs-cosim: interrupted", file=sys.stderr)

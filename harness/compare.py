@@ -8,6 +8,8 @@ from pathlib import Path
 
 import numpy as np
 
+from abs_physics.errors import ParameterError
+
 from . import metrics, plots
 from .controllers import (CONTROLLERS, DEFAULT_SET, NotApplicable, controller_component, label as choice_label,
                           with_controller)
@@ -52,17 +54,19 @@ class Comparison:
         return text_table(heads, body)  # fits 80 columns
 
 
+def check_controller(name: str) -> str:
+    """``name`` if it is "scenario" (the controller as shipped) or one of CONTROLLERS."""
+    if name != "scenario" and name not in CONTROLLERS:
+        raise ParameterError("controllers", name, "scenario, " + ", ".join(CONTROLLERS), problem="is not known")
+    return name
+
+
 def compare(scenario: str | Scenario, controllers=None, *, engine: str = "cosim", v0: float | None = None,
             step: float | None = None, progress=None) -> Comparison:
     """Run the scenario as shipped ("scenario") and with each controller swapped in (by default
     every one that fits: valve controllers need an actuator)."""
     base = prepare(scenario, step_size=step)
-    choices = list(controllers or ("scenario",) + DEFAULT_SET)
-    for c in choices:
-        if c != "scenario" and c not in CONTROLLERS:
-            from abs_physics.errors import ParameterError
-
-            raise ParameterError("controllers", c, "scenario, " + ", ".join(CONTROLLERS), problem="is not known")
+    choices = [check_controller(c) for c in controllers or ("scenario",) + DEFAULT_SET]
     own = base.components[controller_component(base)]
     out = Comparison(base.name, engine)
     variants = []

@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import sys
 import time
 
@@ -57,3 +58,13 @@ class Progress:
             self.stream.write("\n")
             self.stream.flush()
             self._last = -1.0
+
+
+@contextlib.contextmanager
+def progress(label: str, quiet: bool = False):
+    """A Progress for a ``with`` block, closed however the block ends (silent when ``quiet``, e.g. --json)."""
+    bar = Progress(label, enabled=False if quiet else None)
+    try:
+        yield bar
+    finally:
+        bar.close()

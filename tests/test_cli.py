@@ -92,3 +92,33 @@ def test_the_installed_command_runs(tmp_path):
                           capture_output=True, text=True)
     assert done.returncode == 2
     assert done.stderr == "abs-cosim: error: theta = -2 is out of range: allowed (0, inf)\n"
+
+
+@pytest.mark.parametrize("command, shown", [
+    ("run", ["{cosim,reference,libcosim,fmpy-ssp,container}", "{gauss-seidel,jacobi}"]),
+    ("compare", ["{cosim,reference,libcosim,fmpy-ssp,container}",
+                 "{scenario,none,pi,pi-as-coded,smc,rule-based,bang-bang}"]),
+    ("mu-slip", ["{lugre-steady,lugre-distributed,lugre-lumped,magic-formula"]),
+    ("report", ["{comparison,reproduction,open-loop,robustness,importers,sweeps,benchmarks}"]),
+    ("validate", ["{fmpy-validate,fmutool-check,fmpy-simulate"]),
+])
+def test_help_lists_the_allowed_values(capsys, command, shown):
+    with pytest.raises(SystemExit) as done:
+        main([command, "--help"])
+    assert done.value.code == 0
+    text = " ".join(capsys.readouterr().out.split())  # argparse wraps long metavars
+    for values in shown:
+        assert values in text, values
+
+
+@pytest.mark.parametrize("args, line", [
+    (["run", "thesis-pi", "--engine", "euler"],
+     "abs-cosim: error: engine = 'euler' is not a known value: allowed one of 'cosim', 'reference', 'libcosim', "
+     "'fmpy-ssp', 'container'\n"),
+    (["compare", "thesis-pi", "--v0", "0"], "abs-cosim: error: v0 = 0 is out of range: allowed (0, inf)\n"),
+    (["run", "thesis-pi", "--step", "x"],
+     "abs-cosim: error: argument --step: invalid float value: 'x' (see 'abs-cosim run --help')\n"),
+])
+def test_a_refused_option_is_our_line_without_argparse_s_prefix(capsys, args, line):
+    assert main(args) == 2
+    assert capsys.readouterr().err == line

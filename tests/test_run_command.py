@@ -91,6 +91,24 @@ def test_a_failing_compare_exits_1_with_one_line(built_fmus, tmp_path):
     assert last.startswith("abs-cosim: error: run failed: driver: fmi2DoStep") and "simulated sensor fault" in last
 
 
+def test_a_failing_demo_exits_1_with_one_line(built_fmus, tmp_path, monkeypatch, capsys):
+    """demo opened a progress bar it never closed and let SimulationError through to a traceback."""
+    from abs_cosim import demo
+
+    faulty = build_model("FaultyDriver", tmp_path / "dist", src=HERE / "fmus")
+    scenario = tmp_path / "faulty.toml"
+    scenario.write_text("name = 'faulty'\nextends = 'panic-dry'\n"
+                        f"[components.driver]\nfmu = '{faulty.path}'\nparameters = {{ fail_at = 0.3 }}\n")
+    monkeypatch.setattr(demo, "RUNS", ((str(scenario), None, "A stop whose driver faults"),))
+    assert main(["demo", "--out", str(tmp_path / "demo")]) == 1
+    err = capsys.readouterr().err
+    assert "Traceback" not in err
+    errors = [line for line in err.splitlines() if line.startswith("abs-cosim:")]
+    assert len(errors) == 1 and errors[0] == err.rstrip("\n").splitlines()[-1]
+    assert errors[0].startswith("abs-cosim: error: run failed: driver: fmi2DoStep")
+    assert "simulated sensor fault" in errors[0]
+
+
 def test_scenarios_listing(capsys):
     assert main(["scenarios", "--json"]) == 0
     rows = json.loads(capsys.readouterr().out)

@@ -124,3 +124,22 @@ def test_shipped_grids_load():
     for name in ("theta-controllers", "pi-gains", "pi-monte-carlo"):
         grid = load_grid(name)
         assert grid.size() >= 20 and grid.description
+
+
+def test_a_case_s_value_reaches_the_parameters_bound_to_it(built_fmus):
+    """thesis-smc's controller takes M = "@car.m": a case over car.m used to leave M at the old mass."""
+    from abs_cosim.simulation import prepare
+    from abs_cosim.sweep_worker import _drop, _MASTERS, run_case
+
+    settings = {"stop_time": 1.5}
+    try:
+        row = run_case({"id": "m300", "index": 0, "values": {"car.m": 300.0}}, "thesis-smc", settings)
+        again = run_case({"id": "m300", "index": 1, "values": {"car.m": 300.0}}, "thesis-smc", settings)
+    finally:
+        for key in list(_MASTERS):
+            _drop(key)
+    assert row["status"] == "ok", row["error"]
+    wanted = simulate(prepare("thesis-smc", stop_time=1.5), start_values={"car": {"m": 300.0}}).metrics
+    stale = simulate(prepare("thesis-smc", stop_time=1.5), start_values={"car": {"m": 300.0}, "abs": {"M": 415.0}})
+    assert {k: row[k] for k in METRICS} == {k: wanted[k] for k in METRICS} != {k: stale.metrics[k] for k in METRICS}
+    assert {k: again[k] for k in METRICS} == {k: row[k] for k in METRICS}  # the cached master, reset

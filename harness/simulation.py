@@ -78,7 +78,7 @@ def simulate(what: "str | os.PathLike | Scenario | System", *,
     v0                 the vehicle's initial speed [m/s] (what --v0 sets); bindings follow
     output             signals "component.variable" to record besides the scenario's and those the
                        metrics need (FMPy: output)
-    relative_tolerance the reference's rtol (default 1e-9); the other engines have no solver tolerance
+    relative_tolerance the reference's rtol (default 1e-9); ignored by the others, which have no solver tolerance
     validate           every FMU first takes its parameters (instantiated, set, initialised), so a value
                        it refuses is a ScenarioError before anything runs (FMPy: validate)
     progress           called with (done, total)

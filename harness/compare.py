@@ -8,25 +8,21 @@ from pathlib import Path
 
 import numpy as np
 
+from abs_physics.errors import ParameterError
+
 from . import metrics, plots
 from .controllers import (CONTROLLERS, DEFAULT_SET, NotApplicable, controller_component, label as choice_label,
                           with_controller)
-from .results import _plain
+from .results import plain
 from .roles import find
-from .runner import execute, prepare, set_initial_speed
 from .scenario import Scenario
+from .simulation import prepare, simulate
 from .system import build_system
 from .tables import text_table
 
-COLUMNS = (
-    ("stopping_distance_m", "distance [m]", ".2f"),
-    ("stop_time_s", "time [s]", ".3f"),
-    ("peak_torque_Nm", "peak torque [N m]", ".0f"),
-    ("mean_decel_g", "mean decel [g]", ".3f"),
-    ("mu_utilization", "mu used", ".3f"),
-    ("slip_rms_error", "slip RMS to lambda*", ".3f"),
-    ("locked_time_s", "locked [s]", ".3f"),
-)
+#: the metrics the comparison table shows (metrics.METRICS gives headings, units and digits)
+COLUMNS = metrics.select("stopping_distance_m", "stop_time_s", "peak_torque_Nm", "mean_decel_g", "mu_utilization",
+                         "slip_rms_error", "locked_time_s")
 
 
 @dataclass
@@ -49,26 +45,28 @@ class Comparison:
         return [{"controller": e.name, "label": e.label, **e.result.metrics} for e in self.entries]
 
     def table(self, markdown: bool = False) -> str:
-        heads = ["controller"] + [h for _, h, _ in COLUMNS]
-        body = [[e.label] + [format(e.result.metrics[k], f) if e.result.metrics.get(k) is not None else "–"
-                             for k, _, f in COLUMNS] for e in self.entries]
+        heads = ["controller"] + [m.heading for m in COLUMNS]
+        body = [[e.label] + [format(e.result.metrics[m.key], m.table_format) if e.result.metrics.get(m.key) is not None
+                             else "–" for m in COLUMNS] for e in self.entries]
         if markdown:
             lines = ["| " + " | ".join(heads) + " |", "|" + "---|" * len(heads)]
             return "\n".join(lines + ["| " + " | ".join(r) + " |" for r in body])
         return text_table(heads, body)  # fits 80 columns
 
 
+def check_controller(name: str) -> str:
+    """``name`` if it is "scenario" (the controller as shipped) or one of CONTROLLERS."""
+    if name != "scenario" and name not in CONTROLLERS:
+        raise ParameterError("controllers", name, "scenario, " + ", ".join(CONTROLLERS), problem="is not known")
+    return name
+
+
 def compare(scenario: str | Scenario, controllers=None, *, engine: str = "cosim", v0: float | None = None,
             step: float | None = None, progress=None) -> Comparison:
     """Run the scenario as shipped ("scenario") and with each controller swapped in (by default
     every one that fits: valve controllers need an actuator)."""
-    base = prepare(scenario, step=step)
-    choices = list(controllers or ("scenario",) + DEFAULT_SET)
-    for c in choices:
-        if c != "scenario" and c not in CONTROLLERS:
-            from abs_physics.errors import ParameterError
-
-            raise ParameterError("controllers", c, "scenario, " + ", ".join(CONTROLLERS), problem="is not known")
+    base = prepare(scenario, step_size=step)
+    choices = [check_controller(c) for c in controllers or ("scenario",) + DEFAULT_SET]
     own = base.components[controller_component(base)]
     out = Comparison(base.name, engine)
     variants = []
@@ -82,16 +80,11 @@ def compare(scenario: str | Scenario, controllers=None, *, engine: str = "cosim"
     for i, (choice, sc) in enumerate(variants):
         label = (f"{own.fmu} {own.parameters.get('preset', '')} (scenario)".replace("  ", " ")
                  if choice == "scenario" else choice_label(base, choice))
-        system = build_system(sc)
-        try:
-            if v0 is not None:
-                set_initial_speed(system, v0)
-            result = execute(system, engine)
+        with build_system(sc) as system:
+            result = simulate(system, engine=engine, v0=v0)
             car, tire = find(system, "vehicle"), find(system, "tire")
             out.entries.append(Entry(choice, label, result, metrics.reference_slip(result, system), car.name,
                                      tire.name if tire else None))
-        finally:
-            system.close()
         if progress:
             progress(i + 1, len(choices))
     return out
@@ -107,7 +100,7 @@ def write(comparison: Comparison, directory) -> dict:
                   + comparison.table(markdown=True) + "\n\n"
                   + "\n".join(f"![{p.stem}]({p.name})" for p in figures) + "\n")
     js = directory / "comparison.json"
-    js.write_text(json.dumps(_plain({"scenario": comparison.scenario, "engine": comparison.engine,
+    js.write_text(json.dumps(plain({"scenario": comparison.scenario, "engine": comparison.engine,
                                      "controllers": comparison.rows()}), indent=2) + "\n")
     return {"markdown": md, "json": js, "figures": figures}
 

@@ -14,7 +14,7 @@ import numpy as np
 
 from abs_physics import actuator as act
 from abs_physics import bang_bang as bb
-from abs_physics import lugre_distributed, lugre_lumped, lugre_steady, magic_formula, road, slip, slip_table
+from abs_physics import lugre_distributed, lugre_lumped, lugre_steady, magic_formula, slip, slip_table
 from abs_physics import pi_controller as pi
 from abs_physics import quarter_car as car
 from abs_physics import rule_based as rb
@@ -53,24 +53,6 @@ class Block:
 
     def sample(self, t: float, x: np.ndarray, u: dict) -> None:
         """Discrete update at t = k * sample_period (controllers)."""
-
-
-class RoadBlock(Block):
-    def __init__(self, name, values):
-        super().__init__(name, values)
-        self.constant = float(values["theta_constant"])
-        self.interpolation = int(values["interpolation"])
-        self.table = road.theta_table(values["table"]) if str(values["table"]).strip() else None
-
-    def outputs(self, t, x, u):
-        return {"theta": road.theta_at(u["x"], self.constant, self.table, self.interpolation)}
-
-    def events(self):
-        if self.table is None:
-            return []
-        # theta changes its slope or value where x passes a breakpoint: restart there
-        return [Event(f"{self.name}.x={xb:g}", lambda t, x, u, xb=xb: u["x"] - xb, 1, lambda t, x, u: x)
-                for xb in np.unique(self.table[0])]
 
 
 class ActuatorBlock(Block):
@@ -342,7 +324,6 @@ class BangBangBlock(_SampledBlock):
 
 
 BLOCKS = {
-    "Road": RoadBlock,
     "BrakeActuator": ActuatorBlock,
     "QuarterCar": QuarterCarBlock,
     "LuGreSteadyTire": LuGreSteadyBlock,

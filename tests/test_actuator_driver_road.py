@@ -115,3 +115,21 @@ def test_surfaces_give_wongs_peak_friction():
         assert mu == pytest.approx(aim, rel=0.16)
     _, floor = peak(lambda s, v: lugre_steady.braking_mu(s, v, road.SURFACES["ice"][0], thesis, 2), 20.0)
     assert floor == pytest.approx(0.2683, abs=1e-4)  # > 0.011 * 20 = 0.22: sigma2 |v_r| is not scaled
+
+
+def test_road_object_checks_its_parameters_and_names_the_table_rows_as_events():
+    """The reference engine builds the same object as the FMU: it refuses what the FMU refuses (it took
+    float(theta_constant) and int(interpolation) before), and restarts where theta kinks or jumps."""
+    base = dict(preset="dry", theta_constant=1.0, table="", interpolation=0)
+    with pytest.raises(ParameterError, match=r"theta_constant = 0 is out of range: allowed \(0, inf\)"):
+        road.Road.from_values({**base, "theta_constant": 0.0})
+    with pytest.raises(ParameterError, match="interpolation = 2 is not a known value"):
+        road.Road.from_values({**base, "interpolation": 2})
+    assert road.Road.from_values(base).events() == []
+    dry_to_ice = road.Road.from_values({**base, "table": "0 1; 25 1; 26 8", "interpolation": 1})
+    assert dry_to_ice.outputs(0.0, [], {"x": 25.5}) == {"theta": 4.5}
+    events = dry_to_ice.events()
+    assert [e.direction for e in events] == [1, 1, 1]
+    assert [e.fn(0.0, [], {"x": 25.5}, None) for e in events] == [25.5, 0.5, -0.5]  # x - each row's x
+    assert events[1].on(0.0, [], {"x": 25.0}, None) == ([], None)  # a restart, no change of state
+    assert road.Road.PRESETS["ice"] == {"theta_constant": 8.0} and road.Road.DEFAULT_PRESET == "dry"

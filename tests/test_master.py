@@ -14,6 +14,7 @@ from abs_cosim.loading import load
 from abs_cosim.scenario import from_dict
 from abs_cosim.system import build_system
 from abs_physics import magic_formula
+from abs_physics.errors import ParameterError
 from abs_physics.presets import MAGIC_FORMULA_PRESETS, magic_formula_coefficients
 
 HERE = Path(__file__).resolve().parent
@@ -186,3 +187,21 @@ def test_instances_are_reset_between_runs(built_fmus):
         system.close()
     assert np.array_equal(first["car.v"], again["car.v"])
     assert faster["car.v"][0] == 25.0 and faster["car.x"][-1] > first["car.x"][-1]
+
+
+@pytest.mark.parametrize("component, values, message", [
+    ("road", {"theta_constant": 0.0}, "theta_constant = 0 is out of range: allowed (0, inf)"),
+    ("road", {"interpolation": 2}, "interpolation = 2 is not a known value"),
+])
+def test_the_reference_refuses_what_the_fmu_refuses(built_fmus, component, values, message):
+    """Reference(system).run() from Python checks every parameter through the model object, as the FMU
+    does (it used to take them as they came: only `abs-cosim run` had the FMUs check them first)."""
+    sc = load("dry-to-ice")
+    sc.components[component].parameters.update(values)
+    system = build_system(sc)
+    try:
+        with pytest.raises(ParameterError) as caught:
+            Reference(system).run()
+    finally:
+        system.close()
+    assert message in str(caught.value)

@@ -26,16 +26,23 @@ class ModelSlave(AbsSlave):
     PHYSICS: type = None
     PRE_INIT_STATE = "initial"
 
+    #: the adapter's own attributes: an input is an attribute named after its port (AbsSlave), so these
+    #: names stay out of the ports' way (Road's input is called x)
+    _OWN = ("_time", "_x", "_d", "_outputs", "_input_names")
+
     def __init_subclass__(cls, **kwargs):
         super().__init_subclass__(**kwargs)
         physics = cls.__dict__.get("PHYSICS")
         if physics is not None:  # presets live with the physics; the adapter only declares its ports
             cls.PRESETS, cls.DEFAULT_PRESET = physics.PRESETS, physics.DEFAULT_PRESET
+        clash = [v.name for v in cls.VARIABLES if v.name in cls._OWN]
+        if clash:
+            raise TypeError(f"{cls.__name__}: port names {clash} are ModelSlave's own attributes")
 
     def __init__(self, **kwargs):
-        self.time = 0.0
-        self.x = None
-        self.d = None
+        self._time = 0.0
+        self._x = None  # continuous state
+        self._d = None  # discrete state
         self._outputs = None  # the outputs of the current time, state and inputs, once computed
         super().__init__(**kwargs)
         self._input_names = tuple(v.name for v in self.VARIABLES if v.kind == "input")
@@ -48,18 +55,18 @@ class ModelSlave(AbsSlave):
         return self.PHYSICS.from_values(values)
 
     def setup_experiment(self, start_time, stop_time=None, tolerance=None):
-        self.time = float(start_time)
+        self._time = float(start_time)
         self._outputs = None
 
     def initialize_state(self, model):
         u = self.inputs()
-        self.x, self.d = list(model.initial(u)), model.initial_discrete(u)
+        self._x, self._d = list(model.initial(u)), model.initial_discrete(u)
         self._outputs = None
 
     def current_state(self, model):
         """(x, d) now: the model's own after initialisation, its start state (or zeros) before."""
         if self._initialised:
-            return self.x, self.d
+            return self._x, self._d
         u = self.inputs()
         x = list(model.initial(u)) if self.PRE_INIT_STATE == "initial" else [0.0] * model.n
         return x, model.initial_discrete(u)
@@ -67,12 +74,12 @@ class ModelSlave(AbsSlave):
     def output_value(self, model, name):
         if self._outputs is None or self._outputs[0] is not model:
             x, d = self.current_state(model)
-            self._outputs = (model, model.outputs(self.time, x, self.inputs(), d))
+            self._outputs = (model, model.outputs(self._time, x, self.inputs(), d))
         return self._outputs[1][name]
 
     def advance(self, model, t, h):
-        self.x = list(model.step(t, h, self.x, self.inputs(), self.d))
-        self.time = t + h
+        self._x = list(model.step(t, h, self._x, self.inputs(), self._d))
+        self._time = t + h
         self._outputs = None
 
     # ------------------------------------------------- what invalidates outputs
@@ -86,15 +93,15 @@ class ModelSlave(AbsSlave):
 
     # ------------------------------------------------------------- FMU state
     def save_state(self):
-        d = dataclasses.asdict(self.d) if dataclasses.is_dataclass(self.d) else self.d
-        return {"x": None if self.x is None else [float(v) for v in self.x], "d": d, "time": self.time}
+        d = dataclasses.asdict(self._d) if dataclasses.is_dataclass(self._d) else self._d
+        return {"x": None if self._x is None else [float(v) for v in self._x], "d": d, "time": self._time}
 
     def load_state(self, state):
-        self.x, self.time = state["x"], float(state["time"])
+        self._x, self._time = state["x"], float(state["time"])
         d = state["d"]
         if d is not None and self._initialised:
             template = self._built_model().initial_discrete(self.inputs())
             if dataclasses.is_dataclass(template):
                 d = type(template)(**d)
-        self.d = d
+        self._d = d
         self._outputs = None

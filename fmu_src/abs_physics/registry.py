@@ -11,10 +11,12 @@ from __future__ import annotations
 from .driver import Driver
 from .model import Model
 from .no_abs import NoABS
+from .road import Road
 
 MODELS: dict[str, type[Model]] = {m.MODEL: m for m in (
     Driver,
     NoABS,
+    Road,
 )}
 
 

@@ -13,7 +13,12 @@ steady peak at 20 m/s cannot go below about 0.27, so snow and ice need it).
 
 from __future__ import annotations
 
-from .errors import require_range
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import require_choice, require_range
+from .model import Event, Model, unchanged
 from .tables import LINEAR, PREVIOUS, evaluate, parse_table
 
 #: surface -> (theta, the peak friction it aims at)
@@ -40,4 +45,34 @@ def theta_at(x: float, constant: float, table=None, interpolation: int = PREVIOU
     return evaluate(x, table[0], table[1], interpolation)
 
 
-__all__ = ["SURFACES", "theta_table", "theta_at", "LINEAR", "PREVIOUS"]
+@dataclass(frozen=True)
+class Road(Model):
+    """theta(x) from the car's position: no state, one output; a table's rows are events (kinks or steps)."""
+
+    MODEL = "Road"
+    ROLE = "road"
+    PRESETS = {name: {"theta_constant": theta} for name, (theta, _) in SURFACES.items()}
+    DEFAULT_PRESET = "dry"
+    constant: float
+    table: tuple | None  # (xs, thetas) or None: theta is the constant everywhere
+    interpolation: int
+
+    @classmethod
+    def from_values(cls, values):
+        constant = require_range("theta_constant", values["theta_constant"], 0.0, None, lo_open=True)
+        interpolation = require_choice("interpolation", values["interpolation"], (PREVIOUS, LINEAR))
+        table = theta_table(values["table"]) if str(values["table"]).strip() else None
+        return cls(constant, table, interpolation)
+
+    def outputs(self, t, x, u, d=None):
+        return {"theta": theta_at(u["x"], self.constant, self.table, self.interpolation)}
+
+    def events(self):
+        """theta changes its value or slope where the position passes a row: the reference restarts there."""
+        if self.table is None:
+            return []
+        return [Event(f"x = {xb:g} m", lambda t, x, u, d, xb=xb: u["x"] - xb, 1, unchanged)
+                for xb in np.unique(self.table[0])]
+
+
+__all__ = ["SURFACES", "theta_table", "theta_at", "Road", "LINEAR", "PREVIOUS"]

@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from abs_physics import actuator as act
 from abs_physics import bang_bang as bb
 from abs_physics import lugre_distributed, lugre_lumped, lugre_steady, magic_formula, slip, slip_table
 from abs_physics import pi_controller as pi
@@ -53,36 +52,6 @@ class Block:
 
     def sample(self, t: float, x: np.ndarray, u: dict) -> None:
         """Discrete update at t = k * sample_period (controllers)."""
-
-
-class ActuatorBlock(Block):
-    def __init__(self, name, values):
-        super().__init__(name, values)
-        self.p = act.ActuatorParams.from_values(values)
-        self.n = 0 if self.p.ideal else 1
-
-    def _target(self, u):
-        return act.cap_by_driver(act.torque_target(u["Tb_cmd"], self.p), u["Tb_driver"], self.p)
-
-    def outputs(self, t, x, u):
-        if self.p.mode == act.VALVE_MODE:
-            torque = self.p.K_p * min(x[0], act.pressure_limit(u["Tb_driver"], self.p))
-        elif self.p.ideal:
-            torque = self._target(u)
-        else:
-            torque = act.cap_by_driver(x[0], u["Tb_driver"], self.p)
-        return {"Tb": torque, "p": torque / self.p.K_p}
-
-    def rates(self, t, x, u):
-        if self.n == 0:
-            return np.zeros(0)
-        if self.p.mode == act.VALVE_MODE:
-            # The FMU clips the pressure to [0, limit] after each step; an ODE solver cannot take a switch
-            # at every crossing, so near the bounds the pressure relaxes onto them within 0.1 ms instead.
-            rate = act.valve_rate(int(u["valve"]), self.p)
-            top = act.pressure_limit(u["Tb_driver"], self.p)
-            return np.array([min(max(rate, -x[0] / 1e-4), (top - x[0]) / 1e-4)])
-        return np.array([act.torque_rate(x[0], self._target(u), self.p)])
 
 
 class QuarterCarBlock(Block):
@@ -324,7 +293,6 @@ class BangBangBlock(_SampledBlock):
 
 
 BLOCKS = {
-    "BrakeActuator": ActuatorBlock,
     "QuarterCar": QuarterCarBlock,
     "LuGreSteadyTire": LuGreSteadyBlock,
     "MagicFormulaTire": MagicFormulaBlock,

@@ -133,3 +133,35 @@ def test_road_object_checks_its_parameters_and_names_the_table_rows_as_events():
     assert [e.fn(0.0, [], {"x": 25.5}, None) for e in events] == [25.5, 0.5, -0.5]  # x - each row's x
     assert events[1].on(0.0, [], {"x": 25.0}, None) == ([], None)  # a restart, no change of state
     assert road.Road.PRESETS["ice"] == {"theta_constant": 8.0} and road.Road.DEFAULT_PRESET == "dry"
+
+
+def test_actuator_object_one_law_for_both_engines():
+    """BrakeActuator's step is the exact law the FMU always had; its derivatives are the same law for the
+    reference: the lag runs from the capped torque and the state is held under the driver's demand by the
+    relaxation that the valve's pressure has (RELAXATION_TIME)."""
+    values = dict(mode=0, tau=0.01, rate_apply=30000.0, rate_release=60000.0, Tb_max=4000.0, modulating=True,
+                  K_p=25.0, fast_build=1000.0, slow_build=300.0, slow_dump=300.0, fast_dump=1500.0)
+    lag = act.BrakeActuator.from_values(values)
+    p = lag.p
+    assert lag.n == 1 and act.BrakeActuator.from_values({**values, "tau": 0.0, "rate_apply": 0.0,
+                                                          "rate_release": 0.0}).n == 0
+    u = {"Tb_cmd": 2000.0, "Tb_driver": 1000.0, "valve": 0}
+    # state above the eased demand: the output is the demand, the step starts from it, the state falls to it
+    assert lag.outputs(0.0, [1700.0], u) == {"Tb": 1000.0, "p": 40.0}
+    assert lag.step(0.0, 1e-3, [1700.0], u) == [act.torque_step(1000.0, 1000.0, 1e-3, p)] == [1000.0]
+    assert lag.derivatives(0.0, [1700.0], u) == [pytest.approx((1000.0 - 1700.0) / act.RELAXATION_TIME)]
+    # below the demand the relaxation does not act: the rate-limited lag itself
+    u = {**u, "Tb_driver": 2500.0}
+    assert lag.derivatives(0.0, [1000.0], u) == [act.torque_rate(1000.0, 2000.0, p)] == [30000.0]
+    thesis = act.BrakeActuator.from_values({**values, "modulating": False})
+    assert thesis.derivatives(0.0, [2200.0], {**u, "Tb_driver": 0.0}) == [act.torque_rate(2200.0, 2000.0, p)]
+    valve = act.BrakeActuator.from_values({**values, "mode": 1})
+    u = {"Tb_cmd": 0.0, "Tb_driver": 4000.0, "valve": 2}
+    assert valve.step(0.0, 0.01, [10.0], u) == [act.pressure_step(10.0, 2, 4000.0, 0.01, valve.p)]
+    assert valve.derivatives(0.0, [10.0], u) == [1000.0]
+    assert valve.derivatives(0.0, [159.99], u) == [pytest.approx(0.01 / act.RELAXATION_TIME)]  # 160 bar top
+    assert act.relaxed_rate(-300.0, 0.01, 0.0, 160.0) == pytest.approx(-100.0)  # near 0: relaxes onto it
+    with pytest.raises(ParameterError, match="valve = 3 is not a known value"):
+        valve.derivatives(0.0, [10.0], {**u, "valve": 3})
+    with pytest.raises(ParameterError, match="valve = -3 is not a known value"):
+        act.BrakeActuator.from_values({**values, "valve": -3})

@@ -192,6 +192,7 @@ def test_instances_are_reset_between_runs(built_fmus):
 @pytest.mark.parametrize("component, values, message", [
     ("road", {"theta_constant": 0.0}, "theta_constant = 0 is out of range: allowed (0, inf)"),
     ("road", {"interpolation": 2}, "interpolation = 2 is not a known value"),
+    ("actuator", {"valve": 3}, "valve = 3 is not a known value: allowed one of -2, -1, 0, 1, 2"),
 ])
 def test_the_reference_refuses_what_the_fmu_refuses(built_fmus, component, values, message):
     """Reference(system).run() from Python checks every parameter through the model object, as the FMU
@@ -205,3 +206,43 @@ def test_the_reference_refuses_what_the_fmu_refuses(built_fmus, component, value
     finally:
         system.close()
     assert message in str(caught.value)
+
+
+def release_and_reapply(step=1e-4):
+    """A modulating lagged actuator whose driver eases off to 1000 N m for 5 ms at 0.3 s and presses
+    again, under a 2000 N m command (issue 10 plan, section 3.1 row 2)."""
+    return from_dict({
+        "name": "release-and-reapply",
+        "connections": ["driver.Tb_driver -> actuator.Tb_driver"],
+        "simulation": {"step": step, "stop_time": 0.4, "open_inputs": ["actuator.Tb_cmd", "actuator.valve"]},
+        "components": {
+            "driver": {"fmu": "Driver", "parameters": {
+                "profile": "table", "table": "0 2500; 0.3 2500; 0.3 1000; 0.305 1000; 0.305 2500"}},
+            "actuator": {"fmu": "BrakeActuator", "parameters": {
+                "tau": 0.01, "rate_apply": 30000.0, "rate_release": 60000.0, "modulating": True,
+                "Tb_cmd": 2000.0}},
+        },
+    })
+
+
+def test_a_modulating_lag_rises_again_through_the_lag_after_a_release_in_both_engines(built_fmus):
+    """The driver's cap bounds the lag's state, not only its output: a modulator cannot hold pressure
+    above the master cylinder. After the release the torque is 1000 N m and rises again at the apply
+    limit (30 kN m/s until it is tau r = 300 N m from the command): 1030 N m at 0.306 s. The reference
+    used to cap only the output: its state had fallen just 300 N m at the release limit, so its torque
+    jumped back to 1703 N m at once (1728.5 at 0.306 s, 697 N m from the co-simulation at 0.305 s)."""
+    system = build_system(release_and_reapply())
+    try:
+        with CoSimulation(system, ["actuator.Tb"]) as master:
+            cosim = master.run()
+        ref = Reference(system, ["actuator.Tb"]).run()
+    finally:
+        system.close()
+    rising = {0.306: 1030.0, 0.31: 1150.0, 0.32: 1450.0}  # 1000 + 30000 (t - 0.305)
+    for t, torque in rising.items():
+        assert ref.at("actuator.Tb", t) == pytest.approx(torque, abs=1e-3), t
+    assert ref.at("actuator.Tb", 0.302) == pytest.approx(1000.0, abs=1e-6)
+    # the co-simulation (Gauss-Seidel: the actuator sees the driver's value at the end of its step) leads
+    # by one communication step: at most the apply limit times 0.1 ms apart
+    assert np.array_equal(cosim.time, ref.time)
+    assert np.max(np.abs(cosim["actuator.Tb"] - ref["actuator.Tb"])) <= 30000.0 * 1e-4 + 1e-3

@@ -1,20 +1,19 @@
 """BrakeActuator: torque lag with rate limits, or a five-state valve modulator, as an FMI 2.0 slave.
 
-Thin adapter: ports and parameters here, equations in ``abs_physics.actuator``.
+Thin adapter: ports and parameters here, the physics is ``abs_physics.actuator.BrakeActuator``.
 """
-
-from types import SimpleNamespace
 
 from pythonfmu import DefaultExperiment
 
-from abs_fmu.slave import AbsSlave, Var
-from abs_physics import actuator as act
-from abs_physics.errors import require_choice, require_range
+from abs_fmu.model_slave import ModelSlave
+from abs_fmu.slave import Var
+from abs_physics import actuator
 
 
-class BrakeActuator(AbsSlave):
+class BrakeActuator(ModelSlave):
     """Brake actuator: commanded torque (or valve state) to wheel brake torque."""
 
+    PHYSICS = actuator.BrakeActuator
     description = "Brake actuator: first-order lag with rate limits, or a 5-state ABS valve modulator"
     default_experiment = DefaultExperiment(start_time=0.0, stop_time=0.5, step_size=1e-3)
     # the command falls from 1500 to 500 N m; the rate limits and the lag shape the response
@@ -23,7 +22,7 @@ class BrakeActuator(AbsSlave):
     EXAMPLE_PARAMETERS = {"tau": 0.02, "rate_release": 1500.0}
     VARIABLES = (
         Var("Tb_cmd", "input", start=1500.0, unit="N.m", description="commanded brake torque (torque mode)"),
-        Var("valve", "input", type="Integer", start=0,
+        Var("valve", "input", type="Integer", start=0, choices=actuator.VALVE_STATES,
             description="valve state (valve mode): -2 fast dump, -1 slow dump, 0 hold, 1 slow build, 2 fast build"),
         Var("Tb_driver", "input", start=1500.0, unit="N.m", lo=0.0,
             description="driver's demand; in modulating use the output never exceeds it"),
@@ -42,48 +41,3 @@ class BrakeActuator(AbsSlave):
         Var("slow_dump", "parameter", start=300.0, unit="bar/s", description="pressure rate of valve state -1"),
         Var("fast_dump", "parameter", start=1500.0, unit="bar/s", description="pressure rate of valve state -2"),
     )
-
-    def __init__(self, **kwargs):
-        self.torque = 0.0    # torque mode state [N m]
-        self.pressure = 0.0  # valve mode state [bar]
-        super().__init__(**kwargs)
-
-    def _set_input(self, var, value):
-        if var.name == "valve":
-            try:
-                require_choice("valve", value, act.VALVE_STATES)
-            except Exception as err:
-                self._error(str(err))
-                return
-        super()._set_input(var, value)
-
-    def build_model(self, values):
-        return SimpleNamespace(act=act.ActuatorParams.from_values(values))
-
-    def _target(self, model):
-        return act.cap_by_driver(act.torque_target(self.Tb_cmd, model.act), self.Tb_driver, model.act)
-
-    def _torque(self, model):
-        a = model.act
-        if a.mode == act.VALVE_MODE:
-            return a.K_p * min(self.pressure, act.pressure_limit(self.Tb_driver, a))
-        if a.ideal:
-            return self._target(model)
-        return act.cap_by_driver(self.torque, self.Tb_driver, a)
-
-    def output_value(self, model, name):
-        torque = self._torque(model)
-        return torque if name == "Tb" else torque / model.act.K_p
-
-    def advance(self, model, t, h):
-        a = model.act
-        if a.mode == act.VALVE_MODE:
-            self.pressure = act.pressure_step(self.pressure, self.valve, self.Tb_driver, h, a)
-        else:
-            self.torque = act.torque_step(act.cap_by_driver(self.torque, self.Tb_driver, a), self._target(model), h, a)
-
-    def save_state(self):
-        return {"torque": self.torque, "pressure": self.pressure}
-
-    def load_state(self, state):
-        self.torque, self.pressure = float(state["torque"]), float(state["pressure"])

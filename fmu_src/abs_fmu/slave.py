@@ -58,6 +58,7 @@ class Var:
     initial_depends : inputs it reads at initialisation if they differ from
               ``depends`` (ModelStructure/InitialUnknowns; parameters are added)
     lo, hi  : for inputs, the allowed range checked when the input is set
+    choices : for inputs, the allowed values checked when the input is set (an Integer's states)
     """
 
     name: str
@@ -71,6 +72,7 @@ class Var:
     lo: float | None = None
     hi: float | None = None
     lo_open: bool = False
+    choices: tuple | None = None
 
     def __post_init__(self):
         if self.kind not in _KINDS or self.type not in _TYPES:
@@ -172,6 +174,8 @@ class AbsSlave(Fmi2Slave):
         try:
             if var.type == "Real":
                 value = require_range(var.name, value, var.lo, var.hi, lo_open=var.lo_open)
+            if var.choices is not None:
+                require_choice(var.name, value, var.choices)
             setattr(self, var.name, value)
         except ParameterError as err:
             self._error(str(err))

@@ -13,10 +13,15 @@ build, +2 fast build; the wheel-cylinder pressure p moves at the rate of the
 state, between 0 and the limit, and T = K_p p.
 
 Modulating use (a real ABS) caps the result by the driver's demand T_driver:
-the ABS may only take torque away.
+the ABS may only take torque away. The cap bounds the state too (the lag's
+torque, the valve's pressure): a modulator cannot hold pressure above the
+master cylinder, so after the driver eases off and presses again the torque
+rises through the lag from the eased demand.
 
 With the command held over a step both modes have an exact solution, used
-here, so a co-simulation step of any size is exact.
+here, so a co-simulation step of any size is exact. An ODE solver cannot take
+the cap's switch at every crossing of the moving demand; for it the state
+relaxes onto its bounds within RELAXATION_TIME instead (``relaxed_rate``).
 """
 
 from __future__ import annotations
@@ -25,9 +30,12 @@ import math
 from dataclasses import dataclass, fields
 
 from .errors import require_choice, require_range
+from .model import Model
 
 TORQUE_MODE, VALVE_MODE = 0, 1
 VALVE_STATES = (-2, -1, 0, 1, 2)
+#: [s] how fast an ODE solver's state relaxes onto a bound the exact step clips to (``relaxed_rate``)
+RELAXATION_TIME = 1e-4
 
 
 @dataclass(frozen=True)
@@ -115,9 +123,14 @@ def torque_step(T: float, target: float, h: float, p: ActuatorParams) -> float:
     return target + (T - target) * math.exp(-h / p.tau)
 
 
+def check_valve(valve) -> int:
+    """The valve state, if it is one of VALVE_STATES; else ParameterError."""
+    return require_choice("valve", valve, VALVE_STATES)
+
+
 def valve_rate(valve: int, p: ActuatorParams) -> float:
     """Pressure rate [bar/s] of a valve state."""
-    return {-2: -p.fast_dump, -1: -p.slow_dump, 0: 0.0, 1: p.slow_build, 2: p.fast_build}[valve]
+    return {-2: -p.fast_dump, -1: -p.slow_dump, 0: 0.0, 1: p.slow_build, 2: p.fast_build}[check_valve(valve)]
 
 
 def pressure_limit(Tb_driver: float, p: ActuatorParams) -> float:
@@ -129,3 +142,68 @@ def pressure_limit(Tb_driver: float, p: ActuatorParams) -> float:
 def pressure_step(pressure: float, valve: int, Tb_driver: float, h: float, p: ActuatorParams) -> float:
     """Wheel pressure after h with the valve state held (exact: a clipped ramp)."""
     return min(max(pressure + valve_rate(valve, p) * h, 0.0), pressure_limit(Tb_driver, p))
+
+
+def relaxed_rate(rate: float, x: float, lo: float, hi: float) -> float:
+    """dx/dt for ODE solvers with x held in [lo, hi], where the exact step clips x.
+
+    The clip is a switch at every crossing of a moving bound (the driver's demand); instead, near a
+    bound (and beyond it) x relaxes onto it with RELAXATION_TIME.
+    """
+    return min(max(rate, (lo - x) / RELAXATION_TIME), (hi - x) / RELAXATION_TIME)
+
+
+@dataclass(frozen=True)
+class BrakeActuator(Model):
+    """Command (or valve state) to wheel brake torque; state: the lag's torque [N m] in torque mode,
+    the wheel pressure [bar] in valve mode, none for the ideal actuator."""
+
+    MODEL = "BrakeActuator"
+    ROLE = "actuator"
+    p: ActuatorParams
+
+    @classmethod
+    def from_values(cls, values):
+        if "valve" in values:  # the input's start value (the reference engine's values hold them)
+            check_valve(values["valve"])
+        return cls(ActuatorParams.from_values(values))
+
+    @property
+    def n(self) -> int:
+        return 0 if self.p.ideal else 1
+
+    def target(self, u) -> float:
+        """What the lag runs to: the command within [0, T_max], capped by the driver if modulating."""
+        return cap_by_driver(torque_target(u["Tb_cmd"], self.p), u["Tb_driver"], self.p)
+
+    def torque(self, x, u) -> float:
+        p = self.p
+        if p.mode == VALVE_MODE:
+            return p.K_p * min(x[0], pressure_limit(u["Tb_driver"], p))
+        if p.ideal:
+            return self.target(u)
+        return cap_by_driver(x[0], u["Tb_driver"], p)
+
+    def outputs(self, t, x, u, d=None):
+        torque = self.torque(x, u)
+        return {"Tb": torque, "p": torque / self.p.K_p}
+
+    def step(self, t, h, x, u, d=None):
+        p = self.p
+        if p.mode == VALVE_MODE:
+            return [pressure_step(x[0], u["valve"], u["Tb_driver"], h, p)]
+        if p.ideal:
+            return []
+        return [torque_step(cap_by_driver(x[0], u["Tb_driver"], p), self.target(u), h, p)]
+
+    def derivatives(self, t, x, u, d=None):
+        p = self.p
+        if p.mode == VALVE_MODE:
+            return [relaxed_rate(valve_rate(u["valve"], p), x[0], 0.0, pressure_limit(u["Tb_driver"], p))]
+        if p.ideal:
+            return []
+        # the lag runs from the capped torque, and the state itself stays under the cap (as torque_step's
+        # start cap_by_driver(x) does): after a release and re-apply the torque rises through the lag
+        cap = max(u["Tb_driver"], 0.0) if p.modulating else math.inf
+        return [relaxed_rate(torque_rate(cap_by_driver(x[0], u["Tb_driver"], p), self.target(u), p),
+                             x[0], -math.inf, cap)]

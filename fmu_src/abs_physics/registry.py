@@ -8,6 +8,7 @@ scenario resolves, the mu-slip curves and the tests find the model here.
 
 from __future__ import annotations
 
+from .actuator import BrakeActuator
 from .driver import Driver
 from .model import Model
 from .no_abs import NoABS
@@ -15,6 +16,7 @@ from .road import Road
 
 MODELS: dict[str, type[Model]] = {m.MODEL: m for m in (
     Driver,
+    BrakeActuator,
     NoABS,
     Road,
 )}

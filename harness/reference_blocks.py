@@ -15,7 +15,6 @@ import numpy as np
 from abs_physics import bang_bang as bb
 from abs_physics import lugre_distributed, lugre_lumped, lugre_steady, magic_formula, slip, slip_table
 from abs_physics import pi_controller as pi
-from abs_physics import quarter_car as car
 from abs_physics import rule_based as rb
 from abs_physics import sliding_mode as smc
 from abs_physics.presets import lugre_params, magic_formula_coefficients
@@ -52,65 +51,6 @@ class Block:
 
     def sample(self, t: float, x: np.ndarray, u: dict) -> None:
         """Discrete update at t = k * sample_period (controllers)."""
-
-
-class QuarterCarBlock(Block):
-    """States x, v, omega; modes 'rolling' and 'locked' (omega = 0 held by the brake)."""
-
-    n = 3
-
-    def __init__(self, name, values):
-        super().__init__(name, values)
-        self.p = car.QuarterCarParams.from_values(values)
-        self.v0, self.slip0 = float(values["v0"]), float(values["slip0"])
-        self.locked = False
-
-    def initial(self, t0, u):
-        omega0 = (1.0 - self.slip0) * self.v0 / self.p.R
-        self.locked = omega0 == 0.0 and not self._turns(np.array([0.0, self.v0, 0.0]), u)
-        return np.array([0.0, self.v0, omega0])
-
-    def outputs(self, t, x, u):
-        ax = car.body_acceleration(u["Fx"], x[1], self.p)
-        return {"x": x[0], "v": x[1], "omega": 0.0 if self.locked else max(x[2], 0.0), "ax": ax,
-                "Fz": car.normal_load(ax, self.p)}
-
-    def _torques(self, x, u):
-        Fz = car.normal_load(car.body_acceleration(u["Fx"], x[1], self.p), self.p)
-        return -self.p.R * u["Fx"], u["Tb"] + car.rolling_moment(x[1], Fz, self.p)
-
-    def _turns(self, x, u):
-        tire, resist = self._torques(x, u)
-        return tire > resist
-
-    def rates(self, t, x, u):
-        tire, resist = self._torques(x, u)
-        dv = car.body_acceleration(u["Fx"], x[1], self.p) if x[1] > 0 or u["Fx"] > 0 else 0.0
-        domega = 0.0 if self.locked else (tire - resist) / self.p.J
-        return np.array([x[1], dv, domega])
-
-    def events(self):
-        def lock(t, x, u):
-            return 1.0 if self.locked else x[2]
-
-        def on_lock(t, x, u):
-            x = x.copy()
-            x[2] = 0.0
-            self.locked = not self._turns(x, u)
-            return x
-
-        def unlock(t, x, u):
-            if not self.locked:
-                return -1.0
-            tire, resist = self._torques(x, u)
-            return tire - resist
-
-        def on_unlock(t, x, u):
-            self.locked = False
-            return x
-
-        return [Event(f"{self.name} locks", lock, -1, on_lock),
-                Event(f"{self.name} unlocks", unlock, 1, on_unlock)]
 
 
 class _TireBlock(Block):
@@ -293,7 +233,6 @@ class BangBangBlock(_SampledBlock):
 
 
 BLOCKS = {
-    "QuarterCar": QuarterCarBlock,
     "LuGreSteadyTire": LuGreSteadyBlock,
     "MagicFormulaTire": MagicFormulaBlock,
     "LuGreLumpedTire": LuGreLumpedBlock,

@@ -101,3 +101,54 @@ def test_bad_parameters(bad):
     values = {**QUARTER_CAR_PRESETS["consistent"].values, **bad}
     with pytest.raises(ParameterError, match=next(iter(bad))):
         car.QuarterCarParams(**{k: values[k] for k in car.QuarterCarParams.__dataclass_fields__}).validated()
+
+
+def car_model(preset="thesis-ch5-as-coded", **changes):
+    return car.QuarterCar.from_values({**QUARTER_CAR_PRESETS[preset].values, "v0": 20.0, "slip0": 0.0, **changes})
+
+
+@pytest.mark.parametrize("changes, message", [
+    (dict(v0=-1.0), r"v0 = -1 is out of range: allowed \[0, inf\)"),
+    (dict(slip0=1.5), r"slip0 = 1.5 is out of range: allowed \[0, 1\]"),
+    (dict(J=0.0), "J = 0 is out of range"),
+])
+def test_quarter_car_object_checks_its_parameters(changes, message):
+    with pytest.raises(ParameterError, match=message):
+        car_model(**changes)
+
+
+def test_the_stick_and_stop_rules():
+    assert car.wheel_turns(1e-9, 0.0, 500.0)                         # turning: whatever the torques
+    assert not car.wheel_turns(0.0, 500.0, 500.0)                    # standing, held: the friction holds
+    assert car.wheel_turns(0.0, 500.1, 500.0)                        # the tire torque outgrows it
+    assert car.body_stopped(0.0, 0.0) and car.body_stopped(0.0, -3000.0)
+    assert not car.body_stopped(0.0, 10.0) and not car.body_stopped(1e-9, -3000.0)
+
+
+def test_quarter_car_object_one_car_for_both_engines():
+    """x = [distance, v, omega]; omega0 = (1 - slip0) v0 / R once; step is quarter_car.step with F_z from
+    the state; the reference's lock is the discrete state that events switch by the same stick rule."""
+    m = car_model(slip0=0.25)
+    u = {"Fx": -3000.0, "Tb": 1200.0}
+    assert m.initial(u) == [0.0, 20.0, 0.75 * 20.0 / CH5.R] and m.initial_discrete(u) is False
+    out = m.outputs(0.0, [1.0, 20.0, 50.0], u)
+    ax = car.body_acceleration(-3000.0, 20.0, CH5)
+    assert out == {"x": 1.0, "v": 20.0, "omega": 50.0, "ax": ax, "Fz": car.normal_load(ax, CH5)}
+    s = car.step(car.CarState(20.0, 50.0, 1.0), -3000.0, 1200.0, out["Fz"], 2e-3, CH5)
+    assert m.step(0.0, 2e-3, [1.0, 20.0, 50.0], u) == [s.x, s.v, s.omega]
+    tire, resist = m.torques([1.0, 20.0, 50.0], u)
+    assert m.derivatives(0.0, [1.0, 20.0, 50.0], u, False) == [20.0, ax, (tire - resist) / CH5.J]
+    assert m.derivatives(0.0, [1.0, 20.0, 0.0], u, True) == [20.0, ax, 0.0]          # locked: held
+    assert m.derivatives(0.0, [1.0, 0.0, 0.0], u, True) == [0.0, 0.0, 0.0]           # stopped: stays
+    lock, unlock = m.events()
+    assert (lock.direction, unlock.direction) == (-1, 1)
+    assert lock.fn(0.0, [1.0, 20.0, 3.0], u, False) == 3.0 and lock.fn(0.0, [1.0, 20.0, 0.0], u, True) == 1.0
+    # the brake (1200 N m) holds the tire torque R * 3000 = 900 N m: it locks and stays locked
+    assert lock.on(0.0, [1.0, 20.0, 1e-12], u, False) == ([1.0, 20.0, 0.0], True)
+    assert unlock.fn(0.0, [1.0, 20.0, 0.0], u, True) == tire - resist < 0 and unlock.fn(0, [1, 20, 0], u, False) == -1
+    # a brake too weak for the tire torque: the wheel reaches 0 and turns on at once
+    assert lock.on(0.0, [1.0, 20.0, 0.0], {**u, "Tb": 100.0}, False) == ([1.0, 20.0, 0.0], False)
+    assert unlock.on(0.0, [1.0, 20.0, 0.0], u, True) == ([1.0, 20.0, 0.0], False)
+    locked_start = car_model(slip0=1.0)
+    assert locked_start.initial(u)[2] == 0.0 and locked_start.initial_discrete(u) is True
+    assert car_model(slip0=1.0).initial_discrete({"Fx": -3000.0, "Tb": 0.0}) is False  # it spins up at once

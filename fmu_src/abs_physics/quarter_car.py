@@ -27,6 +27,8 @@ import math
 from dataclasses import dataclass, fields
 
 from .errors import require_choice, require_range
+from .model import Event, Model
+from .presets import DEFAULT_QUARTER_CAR_PRESET, QUARTER_CAR_PRESETS
 
 ROLLING_NONE, ROLLING_EQ_4_5, ROLLING_AS_CODED = 0, 1, 2
 AXLE_NONE, AXLE_FRONT, AXLE_REAR = 0, 1, -1
@@ -114,13 +116,26 @@ def rolling_moment(v: float, Fz: float, p: QuarterCarParams) -> float:
     return 0.0
 
 
+def wheel_turns(omega: float, tire_torque: float, resist: float) -> bool:
+    """The stick rule: a wheel turns while omega > 0, and a standing one (omega = 0) starts to turn only
+    when the tire torque -R F_x exceeds the friction resist = T_b + M_roll >= 0 (eq. 4.1 / 5.1 with the
+    brake as a friction device)."""
+    return omega > 0.0 or tire_torque > resist
+
+
+def body_stopped(v: float, Fx: float) -> bool:
+    """The body-stop rule: a body at rest (v <= 0) stays at rest while the tire force does not push it
+    forward (F_x <= 0): the tire force is friction too."""
+    return v <= 0.0 and Fx <= 0.0
+
+
 def wheel_acceleration(omega: float, tire_torque: float, resist: float, J: float) -> float:
     """domega/dt of a braked wheel; resist = T_b + M_roll >= 0 acts as friction.
 
     Turning (omega > 0): (T_tire - T_resist) / J. Standing (omega = 0): 0 while the
     friction holds (T_tire <= T_resist), else (T_tire - T_resist) / J (it unlocks).
     """
-    if omega > 0.0 or tire_torque > resist:
+    if wheel_turns(omega, tire_torque, resist):
         return (tire_torque - resist) / J
     return 0.0
 
@@ -155,7 +170,7 @@ def step(state: CarState, Fx: float, Tb: float, Fz: float, h: float, p: QuarterC
 
 def _body_substep(v: float, x: float, Fx: float, dt: float, p: QuarterCarParams) -> tuple[float, float]:
     """RK4 for (x, v) with v kept >= 0: a body that stops within the step stays stopped."""
-    if v <= 0.0 and Fx <= 0.0:
+    if body_stopped(v, Fx):
         return 0.0, x
     k1 = body_acceleration(Fx, v, p)
     k2 = body_acceleration(Fx, v + 0.5 * dt * k1, p)
@@ -167,3 +182,78 @@ def _body_substep(v: float, x: float, Fx: float, dt: float, p: QuarterCarParams)
         return v_new, x_new
     # Stops inside the sub-step: under (nearly) constant deceleration it covers v^2 / (2 |a|).
     return 0.0, x + v * v / (2.0 * abs(k1))
+
+
+@dataclass(frozen=True)
+class QuarterCar(Model):
+    """The quarter car: state x = [distance, v, omega]; discrete state d = the wheel is locked.
+
+    The FMU steps with ``step`` (RK4 sub-steps, the stick rule inside each); the reference integrates
+    ``derivatives`` with the wheel's lock as a mode that ``events`` switch, by the same two rules
+    (``wheel_turns``, ``body_stopped``). ``step`` finds the stick itself and never reads d.
+    """
+
+    MODEL = "QuarterCar"
+    ROLE = "vehicle"
+    PRESETS = {name: preset.values for name, preset in QUARTER_CAR_PRESETS.items()}
+    DEFAULT_PRESET = DEFAULT_QUARTER_CAR_PRESET
+    n = 3
+    car: QuarterCarParams
+    v0: float
+    slip0: float
+
+    @classmethod
+    def from_values(cls, values):
+        return cls(QuarterCarParams.from_values(values), require_range("v0", values["v0"], 0.0, None),
+                   require_range("slip0", values["slip0"], 0.0, 1.0))
+
+    def initial(self, u):
+        """At rest on the road, at v0, the wheel at omega0 = (1 - slip0) v0 / R."""
+        return [0.0, self.v0, (1.0 - self.slip0) * self.v0 / self.car.R]
+
+    def initial_discrete(self, u):
+        """Locked: the wheel starts at omega = 0 and the brake holds it."""
+        x = self.initial(u)
+        return x[2] == 0.0 and not wheel_turns(0.0, *self.torques(x, u))
+
+    def outputs(self, t, x, u, d=None):
+        ax = body_acceleration(u["Fx"], x[1], self.car)
+        return {"x": x[0], "v": x[1], "omega": max(x[2], 0.0), "ax": ax, "Fz": normal_load(ax, self.car)}
+
+    def torques(self, x, u) -> tuple[float, float]:
+        """(tire torque -R F_x, resisting torque T_b + M_roll) on the wheel, M_roll at this speed and load."""
+        Fz = normal_load(body_acceleration(u["Fx"], x[1], self.car), self.car)
+        return -self.car.R * u["Fx"], u["Tb"] + rolling_moment(x[1], Fz, self.car)
+
+    def derivatives(self, t, x, u, d=None):
+        tire, resist = self.torques(x, u)
+        dv = 0.0 if body_stopped(x[1], u["Fx"]) else body_acceleration(u["Fx"], x[1], self.car)
+        domega = 0.0 if d else (tire - resist) / self.car.J
+        return [x[1], dv, domega]
+
+    def step(self, t, h, x, u, d=None):
+        Fz = normal_load(body_acceleration(u["Fx"], x[1], self.car), self.car)
+        s = step(CarState(x[1], x[2], x[0]), u["Fx"], u["Tb"], Fz, h, self.car)
+        return [s.x, s.v, s.omega]
+
+    def events(self):
+        """The wheel locks where omega falls to 0 and the brake holds it; it turns again where the tire
+        torque outgrows the brake's."""
+
+        def lock(t, x, u, d):
+            return 1.0 if d else x[2]
+
+        def on_lock(t, x, u, d):
+            x = [x[0], x[1], 0.0]
+            return x, not wheel_turns(0.0, *self.torques(x, u))
+
+        def unlock(t, x, u, d):
+            if not d:
+                return -1.0
+            tire, resist = self.torques(x, u)
+            return tire - resist
+
+        def on_unlock(t, x, u, d):
+            return x, False
+
+        return [Event("wheel locks", lock, -1, on_lock), Event("wheel turns", unlock, 1, on_unlock)]

@@ -12,11 +12,13 @@ from .actuator import BrakeActuator
 from .driver import Driver
 from .model import Model
 from .no_abs import NoABS
+from .quarter_car import QuarterCar
 from .road import Road
 
 MODELS: dict[str, type[Model]] = {m.MODEL: m for m in (
     Driver,
     BrakeActuator,
+    QuarterCar,
     NoABS,
     Road,
 )}

@@ -8,13 +8,19 @@ scenario resolves, the mu-slip curves and the tests find the model here.
 
 from __future__ import annotations
 
+from .actuator import BrakeActuator
 from .driver import Driver
 from .model import Model
 from .no_abs import NoABS
+from .quarter_car import QuarterCar
+from .road import Road
 
 MODELS: dict[str, type[Model]] = {m.MODEL: m for m in (
     Driver,
+    BrakeActuator,
+    QuarterCar,
     NoABS,
+    Road,
 )}
 
 

@@ -114,9 +114,3 @@ def _message(err: Exception) -> str:
     frame = traceback.extract_tb(err.__traceback__)[-1] if err.__traceback__ else None
     where = f" ({frame.filename.rsplit('/', 1)[-1]}:{frame.lineno})" if frame else ""
     return f"{type(err).__name__}: {err}{where}"
-
-
-def close_all() -> None:
-    """Free every cached co-simulation of this process."""
-    for key in list(_MASTERS):
-        _drop(key)

@@ -91,9 +91,6 @@ class System:
     def connections_from(self, comp: str, output: str) -> list[Connection]:
         return [c for c in self.connections if c.src == comp and c.output == output]
 
-    def connections_into(self, comp: str) -> list[Connection]:
-        return [c for c in self.connections if c.dst == comp]
-
     def loops(self) -> list[LoopGroup]:
         return [p for p in self.propagation if isinstance(p, LoopGroup)]
 
@@ -472,19 +469,6 @@ def _stepping_order(system: System) -> list[str]:
         order.append(pick)
         remaining.remove(pick)
     return order
-
-
-def describe(system: System) -> str:
-    """Human-readable analysis: stepping order, propagation order and loops."""
-    lines = [f"stepping order (Gauss-Seidel): {' -> '.join(system.stepping_order)}"]
-    parts = []
-    for p in system.propagation:
-        if isinstance(p, LoopGroup):
-            parts.append("loop{" + ", ".join(f"{c}.{o}" for c, o in p.outputs) + "}")
-        else:
-            parts.append(f"{p[0]}.{p[1]}")
-    lines.append("output propagation: " + ", ".join(parts))
-    return "\n".join(lines)
 
 
 def step_count(scenario: Scenario) -> int:

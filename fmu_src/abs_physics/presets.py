@@ -212,16 +212,6 @@ def same_value(a, b) -> bool:
     return a == b
 
 
-def lugre_preset(name: str) -> Preset:
-    """The LuGre preset called ``name``; ParameterError listing the names otherwise."""
-    return LUGRE_PRESETS[require_choice("preset", name, tuple(LUGRE_PRESETS))]
-
-
-def magic_formula_preset(name: str) -> Preset:
-    """The Magic Formula preset called ``name``; ParameterError listing the names otherwise."""
-    return MAGIC_FORMULA_PRESETS[require_choice("preset", name, tuple(MAGIC_FORMULA_PRESETS))]
-
-
 def lugre_params(values: dict) -> LuGreParams:
     """LuGreParams from a dict holding (at least) its field names (theta_scales_sigma2 optional)."""
     numbers = {k: float(values[k]) for k in LuGreParams.__dataclass_fields__ if k != "theta_scales_sigma2"}

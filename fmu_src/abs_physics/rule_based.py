@@ -46,7 +46,6 @@ from dataclasses import dataclass, fields, replace
 from .errors import ParameterError, require_range
 
 BUILD, HOLD1, DUMP, HOLD2, FAST, HOLD3, SLOW = range(7)
-PHASE_NAMES = ("BUILD", "HOLD1", "DUMP", "HOLD2", "FAST", "HOLD3", "SLOW")
 VALVE = {BUILD: 2, HOLD1: 0, DUMP: -2, HOLD2: 0, FAST: 2, HOLD3: 0, SLOW: 1}
 
 

@@ -29,7 +29,7 @@ from abs_cosim.runner import prepare
 from abs_cosim.scenario import from_dict
 from abs_cosim.system import build_system
 
-from machine import describe, write_section
+from machine import measured, write_page
 
 ROOT = Path(__file__).resolve().parents[1]
 DOCS = ROOT / "docs"  # --docs: where the page and its figures go
@@ -162,14 +162,13 @@ def main(argv=None) -> int:
     DOCS = args.docs
     c, h, f = cells(args.cells), horizon(args.times), fmus(args.corners)
     _plot(c, h, f)
-    lines = [f"Measured {time.strftime('%Y-%m-%d')} on {describe()}.", ""]
+    lines = [f"{measured()}.", ""]
     lines += ["Distributed tire cells (1 s):", ""] + _table(c, "n", "cells N") + [""]
     lines += ["Simulated time:", ""] + _table(h, "t", "simulated [s]") + [""]
     lines += ["Number of FMUs (k corners + one driver, 1 s):", ""] + _table(f, "fmus", "FMUs") + [""]
     lines += [f"![cost growth](figures/{FIGURE_NAME})", ""]
     body = "\n".join(lines)
-    write_section(DOCS / "benchmarks.md", args.section, body)
-    print(body)
+    write_page(DOCS, args.section, body)
     return 0
 
 

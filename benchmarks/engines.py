@@ -40,7 +40,7 @@ from abs_cosim.runner import prepare
 from abs_cosim.ssp_export import export_ssp
 from abs_cosim.system import build_system
 
-from machine import describe, write_section
+from machine import measured, write_page
 
 ROOT = Path(__file__).resolve().parents[1]
 DOCS = ROOT / "docs"  # --docs: where the page goes
@@ -242,12 +242,11 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     DOCS = args.docs
     m = measure(args.stop_time, args.step, args.repeat)
-    body = (f"Measured {time.strftime('%Y-%m-%d')} on {describe()}. {SCENARIO}, {m['n_steps']} steps of "
+    body = (f"{measured()}. {SCENARIO}, {m['n_steps']} steps of "
             f"{args.step * 1e3:g} ms ({args.stop_time:g} s, no stop condition), median of {args.repeat} interleaved "
             "repetitions; stepping = whole call minus the same call for one step (libcosim: timed in its "
             "process).\n\n" + report(m))
-    write_section(DOCS / "benchmarks.md", args.section, body)
-    print(body)
+    write_page(DOCS, args.section, body)
     return 0
 
 

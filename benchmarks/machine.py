@@ -1,32 +1,35 @@
-"""What machine a benchmark ran on (abs_cosim.machine), and writing its results into a section of a docs page."""
+"""What machine a benchmark ran on (abs_cosim.machine), and writing its results into a section of
+docs/benchmarks.md (a generated block, abs_cosim.pages)."""
 
 from __future__ import annotations
 
+import time
 from pathlib import Path
 
-from abs_cosim.machine import describe  # noqa: F401 -- the benchmarks import it from here
+from abs_cosim.machine import describe
+from abs_cosim.pages import read_block, write_block
+
+PAGE = "benchmarks.md"
 
 
-def write_section(page: Path, name: str, body: str) -> None:
-    """Replace the text between <!-- name:begin --> and <!-- name:end --> (appending it if absent)."""
-    begin, end = f"<!-- {name}:begin -->", f"<!-- {name}:end -->"
-    text = page.read_text() if page.exists() else ""
-    block = f"{begin}\n{body}{end}"
-    if begin in text and end in text:
-        head, rest = text.split(begin, 1)
-        text = head + block + rest.split(end, 1)[1]
-    else:
-        text = text.rstrip() + "\n\n" + block + "\n"
-    page.write_text(text)
+def measured() -> str:
+    """"Measured <today> on <this machine>", the opening of every section a benchmark writes."""
+    return f"Measured {time.strftime('%Y-%m-%d')} on {describe()}"
+
+
+def write_page(docs: Path, section: str, body: str) -> None:
+    """Write ``body`` between <!-- section:begin --> and <!-- section:end --> of benchmarks.md under
+    ``docs`` (appending the section if the page lacks it) and print it."""
+    write_block(docs / PAGE, section, body, append=True)
+    print(body)
 
 
 def read_section(page: Path, name: str) -> str:
     """The text between <!-- name:begin --> and <!-- name:end -->, or "" if the page has no such section."""
-    begin, end = f"<!-- {name}:begin -->", f"<!-- {name}:end -->"
-    text = page.read_text() if page.exists() else ""
-    if begin not in text or end not in text:
+    try:
+        return read_block(page.read_text(), name, source=str(page))
+    except (FileNotFoundError, ValueError):  # the benchmark that writes the section was not run
         return ""
-    return text.split(begin, 1)[1].split(end, 1)[0]
 
 
 def read_tables(page: Path, name: str) -> list[list[dict]]:

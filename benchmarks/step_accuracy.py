@@ -23,7 +23,7 @@ from abs_cosim.reference import Reference
 from abs_cosim.loading import load
 from abs_cosim.system import build_system
 
-from machine import describe, write_section
+from machine import measured, write_page
 
 ROOT = Path(__file__).resolve().parents[1]
 DOCS = ROOT / "docs"  # --docs: where the page goes
@@ -91,11 +91,10 @@ def main(argv=None) -> int:
     rows = []
     for name in args.scenarios:
         rows += measure(name, args.steps, args.algorithms)
-    body = (f"Measured {time.strftime('%Y-%m-%d')} on {describe()}; all runs in one process, one after "
+    body = (f"{measured()}; all runs in one process, one after "
             "another. Errors are relative to the reference solver at the end of the run (the stop, or "
             "t = 2.5 s for the open loop).\n\n" + table(rows) + "\n")
-    write_section(DOCS / "benchmarks.md", args.section, body)
-    print(table(rows))
+    write_page(DOCS, args.section, body)
     return 0
 
 

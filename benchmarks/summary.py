@@ -15,7 +15,7 @@ import argparse
 import math
 from pathlib import Path
 
-from machine import read_tables, write_section
+from machine import PAGE, read_tables, write_page
 
 DOCS = Path(__file__).resolve().parent.parent / "docs"
 
@@ -191,14 +191,14 @@ def accuracy_summary(page: Path, name: str) -> str:
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--docs", type=Path, default=DOCS, help="the docs folder to write into")
-    page = parser.parse_args(argv).docs / "benchmarks.md"
+    docs = parser.parse_args(argv).docs
+    page = docs / PAGE
     e, s = engines(page), sweeps(page)
     for name, body in (("goals", goals(e, s)), ("engines-summary", engines_summary(e)),
                        ("sweep-scaling-summary", sweeps_summary(s)), ("cost-growth-summary", cost_summary(page)),
                        ("step-accuracy-summary", accuracy_summary(page, "step-accuracy")),
                        ("closed-loop-accuracy-summary", accuracy_summary(page, "closed-loop-accuracy"))):
-        write_section(page, name, body)
-        print(body)
+        write_page(docs, name, body)
     return 0
 
 

@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import argparse
 import tempfile
-import time
 from pathlib import Path
 
 import numpy as np
@@ -27,7 +26,7 @@ import numpy as np
 from abs_cosim.sweep import read_table, run_sweep
 from abs_cosim.sweep_grid import from_dict
 
-from machine import describe, write_section
+from machine import measured, write_page
 
 ROOT = Path(__file__).resolve().parents[1]
 DOCS = ROOT / "docs"  # --docs: where the page and its figures go
@@ -132,9 +131,8 @@ def main(argv=None) -> int:
     with tempfile.TemporaryDirectory(prefix="abs_cosim_bench_sweep_") as tmp:
         rows = throughput(args.throughput_cases, Path(tmp))
         mem = memory(args.cases, Path(tmp))
-    body = f"Measured {time.strftime('%Y-%m-%d')} on {describe()}.\n\n" + report(rows, mem)
-    write_section(DOCS / "benchmarks.md", args.section, body)
-    print(body)
+    body = f"{measured()}.\n\n" + report(rows, mem)
+    write_page(DOCS, args.section, body)
     return 0
 
 

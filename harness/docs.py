@@ -12,8 +12,9 @@ from __future__ import annotations
 import sys
 
 from .build import FMU_SRC, load_slave_class, discover_models
+from .pages import markers, replace_block
 
-BEGIN, END = "<!-- variables:begin -->", "<!-- variables:end -->"
+BEGIN, END = markers("variables")
 
 
 def _fmt(value) -> str:
@@ -54,12 +55,7 @@ def variable_tables(model: str) -> str:
 
 def render(model: str, text: str) -> str:
     """README text with its variables block regenerated."""
-    try:
-        head, rest = text.split(BEGIN, 1)
-        _, tail = rest.split(END, 1)
-    except ValueError:
-        raise ValueError(f"{model}/README.md lacks the {BEGIN} ... {END} block") from None
-    return f"{head}{BEGIN}\n{variable_tables(model)}{END}{tail}"
+    return replace_block(text, "variables", variable_tables(model), source=f"{model}/README.md")
 
 
 def main(argv=None) -> int:

@@ -36,6 +36,7 @@ from pathlib import Path
 
 from ._version import __version__
 from .build import REPO_ROOT
+from .pages import ANY_BEGIN, blocks, map_blocks, markers
 from .report_html import Slugs, heading_text, headings as _headings, write_html
 
 
@@ -102,10 +103,6 @@ def _check_clone() -> Path:
     return REPO_ROOT
 
 
-# a generated block of a docs page: what a generator script rewrites on every run
-_BLOCK = re.compile(r"<!-- ([\w.+-]+):begin -->(.*?)<!-- \1:end -->", re.S)
-
-
 def _options(args) -> dict:
     """{"--option": [values]} of a command's arguments."""
     out, key = {}, None
@@ -143,10 +140,9 @@ def _label_tables(block: str, label: str) -> str:
 
 def _label_reduced(page: Path, before: str, label: str) -> None:
     """Label the blocks of ``page`` that changed since ``before`` (those the last command wrote)."""
-    old = {m[1]: m[2] for m in _BLOCK.finditer(before)}
-    text = page.read_text()
-    page.write_text(_BLOCK.sub(lambda m: m[0] if old.get(m[1]) == m[2] else
-                               f"<!-- {m[1]}:begin -->{_label_tables(m[2], label)}<!-- {m[1]}:end -->", text))
+    old = blocks(before)
+    page.write_text(map_blocks(page.read_text(),
+                               lambda name, body: body if old.get(name) == body else _label_tables(body, label)))
 
 
 def _run_part(part: Part, root: Path, pages: Path, logs: Path, quick: bool) -> PartResult:
@@ -207,14 +203,14 @@ def _mark_fixed(markdown: str, note: str) -> str:
         block.clear()
 
     for line in lines:
-        begin = re.search(r"<!-- ([\w.+-]+):begin -->", line)
-        if inside is None and not fenced and begin and f"<!-- {begin[1]}:end -->" not in line:
+        begin = ANY_BEGIN.search(line)
+        if inside is None and not fenced and begin and markers(begin[1])[1] not in line:
             flush()
             inside = begin[1]
             out.append(line)
         elif inside is not None:
             out.append(line)
-            if f"<!-- {inside}:end -->" in line:
+            if markers(inside)[1] in line:
                 inside = None
         elif line.startswith("```"):
             flush()

@@ -21,11 +21,11 @@ from abs_cosim.master import CoSimulation
 from abs_cosim.reference import Reference
 from abs_cosim.loading import load
 from abs_cosim.system import build_system
+from abs_cosim.pages import write_block
 
 ROOT = Path(__file__).resolve().parents[1]
 DOC = ROOT / "docs" / "open-loop.md"
 FIG = ROOT / "docs" / "figures"
-BEGIN, END = "<!-- table:begin -->", "<!-- table:end -->"
 
 #: (label, scenario, car parameters, tire parameters, driver parameters, co-simulation step or None)
 VARIANTS = [
@@ -88,10 +88,7 @@ def main(argv=None) -> int:
         curves[label.split(".")[0]] = r
         print(label, "done", file=sys.stderr)
     table = header + "\n".join(lines) + "\n"
-    text = DOC.read_text()
-    head, rest = text.split(BEGIN, 1)
-    _, tail = rest.split(END, 1)
-    DOC.write_text(f"{head}{BEGIN}\n{table}{END}{tail}")
+    write_block(DOC, "table", table)
     figure(curves, FIG / "open-loop-variants.png")
     print(table)
     return 0

@@ -18,6 +18,7 @@ import pages
 import thesis_code
 
 from abs_cosim.runner import simulate_scenario
+from abs_cosim.pages import replace_block
 
 ROOT = Path(__file__).resolve().parents[1]
 DOC = ROOT / "docs" / "reproduction.md"
@@ -92,9 +93,7 @@ def main(argv=None) -> int:
         print(f"{v0:g} m/s done", file=sys.stderr)
     for kind, body in rows.items():
         body = section(body, STUDIES[kind][4])
-        begin, end = f"<!-- {kind}:begin -->", f"<!-- {kind}:end -->"
-        head, rest = text.split(begin, 1)
-        text = f"{head}{begin}\n{body}{end}{rest.split(end, 1)[1]}"
+        text = replace_block(text, kind, body, source=str(DOC))
     DOC.write_text(text)
     print(text)
     return 0

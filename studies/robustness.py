@@ -24,6 +24,7 @@ from abs_cosim.compare import compare
 from abs_cosim.controllers import CONTROLLERS, with_controller
 from abs_cosim.runner import simulate_scenario
 from abs_cosim.loading import load
+from abs_cosim.pages import write_block
 
 ROOT = Path(__file__).resolve().parents[1]
 DOC = ROOT / "docs" / "robustness.md"
@@ -103,29 +104,22 @@ def figures(beliefs, lags):
     return path
 
 
-def write(name: str, body: str) -> None:
-    text = DOC.read_text()
-    begin, end = f"<!-- {name}:begin -->", f"<!-- {name}:end -->"
-    head, rest = text.split(begin, 1)
-    DOC.write_text(f"{head}{begin}\n{body}{end}{rest.split(end, 1)[1]}")
-
-
 def main(argv=None) -> int:
     global DOC, FIG
     DOC, FIG = pages.target(argv, DOC, __doc__.splitlines()[0])
     print("theta_hat against the road ...", file=sys.stderr)
     beliefs = belief_study()
-    write("belief", belief_markdown(beliefs))
+    write_block(DOC, "belief", belief_markdown(beliefs))
     print("dry-to-ice ...", file=sys.stderr)
     comparison = compare("dry-to-ice", ("scenario",) + CHOICES[:1] + CHOICES[2:])
-    write("dry-to-ice", comparison.table(markdown=True) + "\n")
+    write_block(DOC, "dry-to-ice", comparison.table(markdown=True) + "\n")
     comparison_fig = FIG / "robustness-dry-to-ice.png"
     from abs_cosim.compare import overlay_figures
     written = overlay_figures(comparison, FIG)
     written[0].replace(comparison_fig)
     print("actuator lag ...", file=sys.stderr)
     lags = lag_study()
-    write("lag", lag_markdown(lags))
+    write_block(DOC, "lag", lag_markdown(lags))
     figures(beliefs, lags)
     print(DOC.read_text())
     return 0

@@ -37,7 +37,7 @@ from typing import Callable
 import numpy as np
 
 from . import loops
-from .fmi import FmuError
+from .fmi import STATUS, FmuError
 from .ports import InstanceIO
 from .results import Result
 from .scenario import ScenarioError, parse_signal
@@ -293,8 +293,8 @@ class CoSimulation:
     def _error_info(err, state) -> dict:
         if isinstance(err, FmuError):
             return {"component": err.instance, "function": err.function,
-                    "status": ["ok", "warning", "discard", "error", "fatal"][err.status] if 0 <= err.status < 5
-                    else err.status, "time": state["time"], "message": err.messages[-1] if err.messages else ""}
+                    "status": STATUS[err.status] if 0 <= err.status < len(STATUS) else err.status,
+                    "time": state["time"], "message": err.messages[-1] if err.messages else ""}
         return {"component": None, "function": None, "status": None, "time": state["time"], "message": str(err)}
 
 

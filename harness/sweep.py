@@ -26,6 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from .sweep_grid import CONTROLLER_KEY, Grid
+from .sweep_worker import FAILED, OK
 
 METRICS = ("stopping_distance_m", "stop_time_s", "peak_torque_Nm", "max_decel_g", "mean_decel_g",
            "mu_utilization", "slip_rms_error", "locked_time_s", "v_end_mps", "t_end_s")
@@ -179,7 +180,7 @@ def run_sweep(grid: Grid, out: Path, workers: int = 2, scheduler: str | None = N
             if workers == 0 and not scheduler:
                 for i, case in enumerate(payload, 1):
                     row = run_case(case, grid.scenario, grid.settings)
-                    failed += row["status"] != "ok"
+                    failed += row["status"] != OK
                     writer.add(row)
                     if progress:
                         progress(i, len(payload))
@@ -210,7 +211,7 @@ def _run_on_dask(payload, grid, workers, scheduler, writer, progress) -> tuple[i
             row = future.result()
             # let go of it at once: a held future keeps its result, and its task's record, on the worker
             pending.pop(future.key).release()
-            failed += row["status"] != "ok"
+            failed += row["status"] != OK
             writer.add(row)
             if progress:
                 progress(i, len(payload))
@@ -240,7 +241,7 @@ def summary_figures(out: Path, grid: Grid) -> list[Path]:
     df = _frame(out)
     if df is None:
         return []
-    df = df[df["status"] == "ok"]
+    df = df[df["status"] == OK]
     if df.empty:
         return []
     numeric = [k for k in grid.keys if k in df and df[k].dtype.kind == "f" and df[k].nunique() > 1]
@@ -301,8 +302,8 @@ def table_text(out: Path, limit: int = 40) -> str:
     for _, r in df.head(limit).iterrows():
         cells = [f"{int(r['index']):>4}"] + [f"{_fmt(r[k]):>20}" for k in keys]
         dist = r["stopping_distance_m"]
-        cells += [f"{dist:>12.2f}" if r["status"] == "ok" and dist == dist else f"{'-':>12}",
-                  r["status"] if r["status"] == "ok" else f"failed: {r['error']}"]
+        cells += [f"{dist:>12.2f}" if r["status"] == OK and dist == dist else f"{'-':>12}",
+                  r["status"] if r["status"] == OK else f"{FAILED}: {r['error']}"]
         lines.append("  ".join(cells))
     if len(df) > limit:
         lines.append(f"... {len(df) - limit} more in {Path(out) / TABLE}")

@@ -16,6 +16,9 @@ import traceback
 
 from .sweep_grid import CONTROLLER_KEY
 
+#: a row's "status": the case ran (its metrics are in the row) or failed (its "error" says why)
+OK, FAILED = "ok", "failed"
+
 _MASTERS: dict = {}   # (scenario, settings, controller) -> (System, CoSimulation), per process
 
 
@@ -67,7 +70,7 @@ def run_case(case: dict, scenario: str, settings: dict) -> dict:
     from .system import _check_preset_overrides
 
     t0 = time.perf_counter()
-    row = {"case_id": case["id"], "index": case["index"], **case["values"], "status": "ok", "error": None,
+    row = {"case_id": case["id"], "index": case["index"], **case["values"], "status": OK, "error": None,
            "worker": f"{os.uname().nodename}:{os.getpid()}"}
     key = None
     try:
@@ -84,7 +87,7 @@ def run_case(case: dict, scenario: str, settings: dict) -> dict:
             for name, values in saved.items():
                 system.components[name].parameters = values
     except Exception as err:  # recorded, and the sweep goes on
-        row.update(status="failed", error=_message(err))
+        row.update(status=FAILED, error=_message(err))
         if key is not None and key in _MASTERS:
             _drop(key)
     row["wall_s"] = time.perf_counter() - t0

@@ -18,6 +18,7 @@ import pages
 from abs_cosim.controllers import CONTROLLERS
 from abs_cosim.sweep import read_table, run_sweep
 from abs_cosim.sweep_grid import load
+from abs_cosim.sweep_worker import OK
 
 ROOT = Path(__file__).resolve().parents[1]
 DOC = ROOT / "docs" / "sweeps.md"
@@ -40,7 +41,7 @@ def _figure(name: str, made: list[Path], pick: str) -> Path:
 
 
 def _theta_table(df) -> str:
-    ok = df[df["status"] == "ok"]
+    ok = df[df["status"] == OK]
     pivot = ok.pivot_table(index="controller", columns="road.theta_constant", values="stopping_distance_m")
     order = [c for c in ("none", "pi", "smc", "rule-based", "bang-bang") if c in pivot.index]
     lines = ["| controller | " + " | ".join(f"θ = {t:g}" for t in pivot.columns) + " |",
@@ -54,7 +55,7 @@ def _theta_table(df) -> str:
 
 
 def _gains_table(df) -> str:
-    ok = df[df["status"] == "ok"]
+    ok = df[df["status"] == OK]
     pivot = ok.pivot_table(index="abs.Kp", columns="abs.Ki", values="stopping_distance_m")
     lines = ["| Kp \\ Ki [N m/s] | " + " | ".join(f"{k:g}" for k in pivot.columns) + " |",
              "|---|" + "---|" * len(pivot.columns)]
@@ -91,7 +92,7 @@ def main(argv=None) -> int:
     by_kp = gdf.groupby("abs.Kp")["stopping_distance_m"].mean()
     mostly = ("the integral gain" if by_ki.max() - by_ki.min() > by_kp.max() - by_kp.min()
               else "the proportional gain")
-    failed = tdf[tdf["status"] != "ok"]
+    failed = tdf[tdf["status"] != OK]
     failures = ("" if failed.empty else "\n\nFailed cases (recorded, the sweep went on):\n\n"
                 + "\n".join(f"* {r['controller']}, θ = {r['road.theta_constant']:g}: {r['error']}"
                             for _, r in failed.iterrows()))

@@ -25,7 +25,7 @@ from pathlib import Path
 from fmpy import read_model_description
 
 from .scenario import Scenario, ScenarioError, check_settings, parse_condition, parse_connection
-from .values import parse_bool
+from .values import as_type
 
 NS = {
     "ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
@@ -59,16 +59,11 @@ def _typed_value(element: ET.Element):
     text = element.get("value")
     if text is None:
         raise ScenarioError(f"ssv:{kind} without a value")
-    if kind == "Real":
-        return float(text)
-    if kind in ("Integer", "Enumeration"):
-        return int(text)
-    if kind == "Boolean":
-        try:
-            return parse_bool(text, strict=True)
-        except ValueError as err:
-            raise ScenarioError(f"ssv:Boolean value {err}") from None
-    return text
+    try:
+        return as_type(kind, text, strict=True)
+    except ValueError:
+        allowed = {"Boolean": "true, false, 1, 0", "Real": "a number"}.get(kind, "a whole number")
+        raise ScenarioError(f"ssv:{kind} value {text!r}: allowed {allowed}") from None
 
 
 def extracted(ssp: Path) -> Path:

@@ -23,7 +23,6 @@ from pathlib import Path
 
 from abs_physics.presets import same_value
 
-from .scenario import ScenarioError
 from .values import typed
 
 READ_BINDINGS = ("abs-cosim", "libcosim")
@@ -69,10 +68,8 @@ def check(ssp: Path) -> Report:
     from .ssp import NS, extracted, read_scenario, validate_ssp
 
     ssp = Path(ssp)
-    if not ssp.exists():
-        raise ScenarioError(f"SSP file {ssp} not found")
+    scenario = read_scenario(ssp)  # ScenarioError if missing or not an SSP
     report = Report(str(ssp))
-    scenario = read_scenario(ssp)
     report.problems = validate_ssp(ssp)
     folder = extracted(ssp)
     root = ET.parse(folder / "SystemStructure.ssd").getroot()

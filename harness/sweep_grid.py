@@ -36,6 +36,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .loading import shipped_or_file
 from .scenario import ScenarioError
 
 SHIPPED_GRIDS = Path(__file__).resolve().parent / "sweeps"
@@ -110,14 +111,8 @@ def available() -> dict[str, Path]:
 
 
 def load(name_or_path: str) -> Grid:
-    """A shipped grid by name, or a grid TOML file by path."""
-    path = Path(name_or_path)
-    if not path.is_file():
-        shipped = available()
-        if name_or_path not in shipped:
-            raise ScenarioError(f"sweep grid {name_or_path!r} not found: give a .toml file or one of "
-                                + ", ".join(shipped))
-        path = shipped[name_or_path]
+    """A shipped grid by name, or a grid TOML file by path (the rule of ``loading.shipped_or_file``)."""
+    path = shipped_or_file(name_or_path, available(), "sweep grid", "a .toml file")
     try:
         data = tomllib.loads(path.read_text())
     except tomllib.TOMLDecodeError as err:

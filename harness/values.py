@@ -29,14 +29,16 @@ def parse_bool(text, strict: bool = False) -> bool:
     return word in TRUE
 
 
-def as_type(kind: str, value):
-    """``value`` (a scenario's or modelDescription.xml's text, or a Python value) as FMI type ``kind``."""
+def as_type(kind: str, value, strict: bool = False):
+    """``value`` (a scenario's or modelDescription.xml's text, or a Python value) as FMI type ``kind``;
+    ValueError for text that is no number of its kind (and, with ``strict``, for boolean text other than
+    true, false, 1, 0)."""
     if kind == "Real":
         return float(value)
     if kind in ("Integer", "Enumeration"):
         return int(value)
     if kind == "Boolean":
-        return value if isinstance(value, bool) else parse_bool(value)
+        return value if isinstance(value, bool) else parse_bool(value, strict)
     return str(value)
 
 

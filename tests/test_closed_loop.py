@@ -6,12 +6,9 @@ import pytest
 
 from abs_cosim.compare import compare
 from abs_cosim.controllers import with_controller
-from abs_cosim.runner import simulate_scenario
 from abs_cosim.loading import load
 
-
-def run(scenario, v0=None, engine="cosim"):
-    return simulate_scenario(scenario, engine=engine, v0=v0)
+from helpers import run
 
 
 # Section 4.5 and 5.5 (REFERENCE.md): distance [m], stop time [s], peak torque [N m].

@@ -19,7 +19,7 @@ from abs_cosim.cli import main
 from abs_cosim.compare import compare
 from abs_cosim.roles import LOCKED_SLIP
 
-from test_compare import simulink_example_in_its_own_units
+from helpers import simulink_example_in_its_own_units
 
 FT = 0.3048
 

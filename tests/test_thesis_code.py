@@ -9,7 +9,7 @@ import pytest
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "studies"))
 
 import thesis_code  # noqa: E402
-from test_closed_loop import run  # noqa: E402
+from helpers import run  # noqa: E402
 
 
 @pytest.mark.parametrize("v0, thesis", [(30.0, (63.0, 4.55, 1975.0)), (20.0, (32.0, 3.3, 1840.0))])

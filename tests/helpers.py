@@ -1,5 +1,8 @@
 """Helpers several test modules share (a plain module, not collected: no test module imports another)."""
 
+import zipfile
+from pathlib import Path
+
 import numpy as np
 
 from abs_cosim.runner import simulate_scenario
@@ -8,6 +11,15 @@ from abs_cosim.runner import simulate_scenario
 def run(scenario, v0=None, engine="cosim"):
     """One run of a scenario (name or Scenario) with the given engine and initial speed."""
     return simulate_scenario(scenario, engine=engine, v0=v0)
+
+
+def with_ssd(archive: Path, out: Path, change) -> Path:
+    """A copy of an SSP archive at ``out`` whose SystemStructure.ssd text is ``change(text)``."""
+    with zipfile.ZipFile(archive) as src, zipfile.ZipFile(out, "w") as dst:
+        for item in src.infolist():
+            data = src.read(item.filename)
+            dst.writestr(item, change(data.decode()) if item.filename == "SystemStructure.ssd" else data)
+    return out
 
 
 def simulink_example_in_its_own_units(ctrl=1):

@@ -16,6 +16,8 @@ from abs_cosim.ssp import read_scenario
 from abs_cosim.ssp_export import export_ssp
 from abs_cosim.system import System
 
+from helpers import with_ssd
+
 GRIDS = ", ".join(sweep_grid.available())
 
 
@@ -75,12 +77,8 @@ def test_an_ssp_number_that_is_no_number_is_a_scenario_error(built_fmus, tmp_pat
     """Was a bare ValueError from float() (a traceback for `abs-cosim run broken.ssp`)."""
     with System.load("panic-dry") as system:
         archive = export_ssp(system, tmp_path / "panic-dry.ssp")
-    text = zipfile.ZipFile(archive).read("SystemStructure.ssd").decode()
-    assert '<ssv:Real value="0.01" unit="s" />' in text
-    text = text.replace('<ssv:Real value="0.01" unit="s" />', '<ssv:Real value="ten ms" unit="s" />', 1)
-    broken = tmp_path / "broken.ssp"
-    with zipfile.ZipFile(archive) as src, zipfile.ZipFile(broken, "w") as dst:
-        for item in src.infolist():
-            dst.writestr(item, text if item.filename == "SystemStructure.ssd" else src.read(item.filename))
+    assert '<ssv:Real value="0.01" unit="s" />' in zipfile.ZipFile(archive).read("SystemStructure.ssd").decode()
+    broken = with_ssd(archive, tmp_path / "broken.ssp",
+                      lambda text: text.replace('<ssv:Real value="0.01"', '<ssv:Real value="ten ms"', 1))
     with pytest.raises(ScenarioError, match="^ssv:Real value 'ten ms': allowed a number$"):
         read_scenario(broken)

@@ -12,6 +12,8 @@ from abs_cosim.scenario import ScenarioError
 from abs_cosim.ssp import NS, read_scenario, validate_ssp
 from abs_cosim.ssp_export import export_ssp
 
+from helpers import with_ssd
+
 
 @pytest.fixture(scope="module")
 def panic_dry(built_fmus):
@@ -80,38 +82,27 @@ def test_running_the_archive_gives_the_scenarios_stop(archive, panic_dry):
 
 
 def test_validation_catches_a_wrong_unit_and_kind(archive, tmp_path):
-    text = zipfile.ZipFile(archive).read("SystemStructure.ssd").decode()
-    text = text.replace('<ssd:Connector name="Fx" kind="output">\n            <ssc:Real unit="N" />',
-                        '<ssd:Connector name="Fx" kind="input">\n            <ssc:Real unit="N.m" />', 1)
-    bad = tmp_path / "bad.ssp"
-    with zipfile.ZipFile(archive) as src, zipfile.ZipFile(bad, "w") as dst:
-        for item in src.infolist():
-            dst.writestr(item, text if item.filename == "SystemStructure.ssd" else src.read(item.filename))
+    bad = with_ssd(archive, tmp_path / "bad.ssp",
+                   lambda text: text.replace('<ssd:Connector name="Fx" kind="output">\n            <ssc:Real unit="N" />',
+                                             '<ssd:Connector name="Fx" kind="input">\n            <ssc:Real unit="N.m" />', 1))
     problems = validate_ssp(bad)
     assert any("Fx: connector kind input, FMU causality output" in p for p in problems), problems
     assert any("Fx: connector unit N.m, FMU unit N" in p for p in problems), problems
 
 
 def test_validation_catches_a_schema_violation(archive, tmp_path):
-    text = zipfile.ZipFile(archive).read("SystemStructure.ssd").decode()
-    bad = tmp_path / "bad-schema.ssp"
-    with zipfile.ZipFile(archive) as src, zipfile.ZipFile(bad, "w") as dst:
-        for item in src.infolist():
-            data = re.sub(r'version="1\.0" name="panic-dry"', 'version="2.0" name="panic-dry"', text, count=1) \
-                if item.filename == "SystemStructure.ssd" else src.read(item.filename)
-            dst.writestr(item, data)
+    bad = with_ssd(archive, tmp_path / "bad-schema.ssp",
+                   lambda text: re.sub(r'version="1\.0" name="panic-dry"', 'version="2.0" name="panic-dry"', text,
+                                       count=1))
     problems = validate_ssp(bad)
     assert problems and problems[0].startswith("schema:") and "version" in problems[0]
 
 
 def test_inline_parameter_sets_are_validated(archive, tmp_path):
     """FMPy's reader skips inline ssv:ParameterSets; ours checks them against the ssv schema."""
-    text = zipfile.ZipFile(archive).read("SystemStructure.ssd").decode()
-    text = text.replace('<ssv:Real value="0.01" unit="s" />', '<ssv:Real value="ten ms" unit="s" />', 1)
-    bad = tmp_path / "bad-value.ssp"
-    with zipfile.ZipFile(archive) as src, zipfile.ZipFile(bad, "w") as dst:
-        for item in src.infolist():
-            dst.writestr(item, text if item.filename == "SystemStructure.ssd" else src.read(item.filename))
+    bad = with_ssd(archive, tmp_path / "bad-value.ssp",
+                   lambda text: text.replace('<ssv:Real value="0.01" unit="s" />', '<ssv:Real value="ten ms" unit="s" />',
+                                             1))
     problems = validate_ssp(bad)
     assert any("parameter set actuator" in p and "ten ms" in p for p in problems), problems
 

@@ -27,6 +27,7 @@ import numpy as np
 
 from . import metrics
 from .sweep_grid import CONTROLLER_KEY, Grid
+from .sweep_worker import FAILED, OK
 
 #: the table's metric columns: every number metrics.compute gives (metrics.METRICS)
 METRICS = tuple(m.key for m in metrics.METRICS)
@@ -180,7 +181,7 @@ def run_sweep(grid: Grid, out: Path, workers: int = 2, scheduler: str | None = N
             if workers == 0 and not scheduler:
                 for i, case in enumerate(payload, 1):
                     row = run_case(case, grid.scenario, grid.settings)
-                    failed += row["status"] != "ok"
+                    failed += row["status"] != OK
                     writer.add(row)
                     if progress:
                         progress(i, len(payload))
@@ -211,7 +212,7 @@ def _run_on_dask(payload, grid, workers, scheduler, writer, progress) -> tuple[i
             row = future.result()
             # let go of it at once: a held future keeps its result, and its task's record, on the worker
             pending.pop(future.key).release()
-            failed += row["status"] != "ok"
+            failed += row["status"] != OK
             writer.add(row)
             if progress:
                 progress(i, len(payload))
@@ -241,7 +242,7 @@ def summary_figures(out: Path, grid: Grid) -> list[Path]:
     df = _frame(out)
     if df is None:
         return []
-    df = df[df["status"] == "ok"]
+    df = df[df["status"] == OK]
     if df.empty:
         return []
     numeric = [k for k in grid.keys if k in df and df[k].dtype.kind == "f" and df[k].nunique() > 1]
@@ -303,8 +304,8 @@ def table_text(out: Path, limit: int = 40) -> str:
     for _, r in df.head(limit).iterrows():
         cells = [f"{int(r['index']):>4}"] + [f"{_fmt(r[k]):>20}" for k in keys]
         dist = r["stopping_distance_m"]
-        cells += [f"{format(dist, distance.format):>12}" if r["status"] == "ok" and dist == dist else f"{'-':>12}",
-                  r["status"] if r["status"] == "ok" else f"failed: {r['error']}"]
+        cells += [f"{format(dist, distance.format):>12}" if r["status"] == OK and dist == dist else f"{'-':>12}",
+                  r["status"] if r["status"] == OK else f"{FAILED}: {r['error']}"]
         lines.append("  ".join(cells))
     if len(df) > limit:
         lines.append(f"... {len(df) - limit} more in {Path(out) / TABLE}")

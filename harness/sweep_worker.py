@@ -17,6 +17,9 @@ import traceback
 
 from .sweep_grid import CONTROLLER_KEY
 
+#: a row's "status": the case ran (its metrics are in the row) or failed (its "error" says why)
+OK, FAILED = "ok", "failed"
+
 _MASTERS: dict = {}   # (scenario, settings, controller) -> (System, CoSimulation), per process
 
 
@@ -68,7 +71,7 @@ def run_case(case: dict, scenario: str, settings: dict) -> dict:
     from .simulation import simulate
 
     t0 = time.perf_counter()
-    row = {"case_id": case["id"], "index": case["index"], **case["values"], "status": "ok", "error": None,
+    row = {"case_id": case["id"], "index": case["index"], **case["values"], "status": OK, "error": None,
            "worker": f"{os.uname().nodename}:{os.getpid()}"}
     key = None
     try:
@@ -78,7 +81,7 @@ def run_case(case: dict, scenario: str, settings: dict) -> dict:
                           validate=False)
         row.update(result.metrics)
     except Exception as err:  # recorded, and the sweep goes on
-        row.update(status="failed", error=_message(err))
+        row.update(status=FAILED, error=_message(err))
         if key is not None and key in _MASTERS:
             _drop(key)
     row["wall_s"] = time.perf_counter() - t0
@@ -108,9 +111,3 @@ def _message(err: Exception) -> str:
     frame = traceback.extract_tb(err.__traceback__)[-1] if err.__traceback__ else None
     where = f" ({frame.filename.rsplit('/', 1)[-1]}:{frame.lineno})" if frame else ""
     return f"{type(err).__name__}: {err}{where}"
-
-
-def close_all() -> None:
-    """Free every cached co-simulation of this process."""
-    for key in list(_MASTERS):
-        _drop(key)

@@ -7,7 +7,9 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from abs_cosim.fmi import FmuError
+from abs_physics import actuator as act
 from abs_physics import bang_bang as bb
+from abs_physics import modulation, slip
 from abs_physics import pi_controller as pi
 from abs_physics import rule_based as rb
 from abs_physics import sliding_mode as smc
@@ -125,6 +127,45 @@ def test_peak_table_matches_the_continuous_peak():
     for v in (7.3, 18.04, 29.99):
         slip, _ = peak(lambda s, vv: braking_mu(s, vv, 1.0, p, 2), v)
         assert table.slip(v) == pytest.approx(float(slip), abs=2e-5)
+
+
+def test_the_braking_slip_is_the_one_law_bit_for_bit(monkeypatch):
+    """The PI and bang-bang controllers measure lambda = (v - R omega)/max(|v|, v_eps) with
+    slip.braking_slip, which equals the expression they had written out to the last bit."""
+    rng = np.random.default_rng(10)
+    v = np.concatenate([rng.uniform(-40.0, 40.0, 200_000), [0.0, -0.0, 0.05, -0.05, 0.1]])
+    omega = rng.uniform(-150.0, 150.0, v.size)
+    R, v_eps = rng.uniform(0.2, 0.5, v.size), rng.choice([0.1, 1e-3, 0.5], v.size)
+    written_out = (v - R * omega) / np.maximum(np.abs(v), v_eps)
+    assert np.array_equal(slip.braking_slip(v, omega, R, v_eps), written_out)
+    calls = []
+    monkeypatch.setattr(slip, "braking_slip", lambda *a: calls.append(a) or 0.3)
+    s = pi.sample(pi.PIState(), 30.0, 0.9 * 30.0 / 0.326, 0.0, 0.15, AS_CODED)
+    assert s.Tb_cmd == pytest.approx((5800.0 + 320.0) * (0.15 - 0.3)) or s.Tb_cmd == 0.0
+    assert s.integral == pytest.approx(320.0 * (0.15 - 0.3))  # the error is the patched slip's
+    p = bb.BangBangParams(0.2, 135.58, 0.01, 2033.7, 1.0, 0.001, True, 0.381)
+    assert bb.sample(bb.BangBangState(), 30.0, 0.9 * 30.0 / 0.381, p).u == -1.0  # 0.3 > slip_d; true slip 0.1
+    assert calls == [(30.0, 0.9 * 30.0 / 0.326, 0.326, 0.1), (30.0, 0.9 * 30.0 / 0.381, 0.381, 0.1)]
+
+
+def test_every_modulating_cap_is_the_one_law(monkeypatch):
+    """"The ABS can only take torque away" is modulation.driver_limit / cap_by_driver for the PI, sliding-mode
+    and bang-bang controllers and the actuator; on the demands the FMUs accept (>= 0) it is min(T, T_driver),
+    and a negative demand (which only an unchecked caller can give) brakes with 0, not a negative torque."""
+    assert modulation.cap_by_driver(2500.0, 1200.0) == 1200.0 and modulation.cap_by_driver(800.0, 1200.0) == 800.0
+    assert modulation.cap_by_driver(800.0, -5.0) == 0.0
+    monkeypatch.setattr(modulation, "driver_limit", lambda Tb_driver: 123.0)
+    pi_mod = pi.PIParams.from_values({**PI_PRESETS["consistent"].values, "Tb_max": 4000.0, "modulating": True,
+                                      "R": 0.326})
+    assert pi.sample(pi.PIState(), 30.0, 30.0 / 0.326, 2000.0, 0.15, pi_mod).Tb_cmd == 123.0
+    assert pi.sample(pi.PIState(), 0.0, 0.0, 2000.0, 0.15, pi_mod).Tb_cmd == 123.0  # below the speed floor
+    p = smc.SMCParams.from_values({**SMC_PRESETS["thesis-as-coded"].values, "modulating": True})
+    s = smc.sample(smc.SMCState(lam_prev=0.15), 0.0, 25.0, 25.0 / 0.326, 2000.0, 0.15, p)  # rolling: brake
+    assert s.Tb_cmd == 123.0
+    p = bb.BangBangParams(0.2, 135.58, 0.01, 2033.7, 2.0, 0.001, True, 0.381)
+    assert bb.pressure_cap(2000.0, True, p) == 123.0 / 2.0
+    a = act.ActuatorParams(0, 0.0, 0.0, 0.0, 4000.0, True, 25.0, 1000.0, 300.0, 300.0, 1500.0)
+    assert act.cap_by_driver(2500.0, 1200.0, a) == 123.0 and act.pressure_limit(2000.0, a) == 123.0 / 25.0
 
 
 # ------------------------------------------------------------------------------- through FMPy

@@ -8,6 +8,7 @@ from types import SimpleNamespace
 from abs_fmu.controller import SAMPLING_PARAMETERS, SampledController, controller_inputs, torque_outputs
 from abs_fmu.slave import Var
 from abs_physics import bang_bang as bb
+from abs_physics import modulation
 
 
 class BangBangABS(SampledController):
@@ -50,7 +51,7 @@ class BangBangABS(SampledController):
     def controller_output(self, model, state, name):
         torque = bb.torque(state, model.bb)
         if name == "Tb_cmd":
-            return min(torque, self.Tb_driver) if model.modulating else torque
+            return modulation.cap_by_driver(torque, self.Tb_driver) if model.modulating else torque
         if name == "slip_ref":
             return model.bb.slip_d
         return torque < self.Tb_driver if model.modulating else model.bb.enabled

@@ -24,6 +24,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, fields
 
+from . import modulation
 from .errors import require_choice, require_range
 
 TORQUE_MODE, VALVE_MODE = 0, 1
@@ -79,8 +80,8 @@ def torque_target(Tb_cmd: float, p: ActuatorParams) -> float:
 
 
 def cap_by_driver(torque: float, Tb_driver: float, p: ActuatorParams) -> float:
-    """In modulating use the ABS can only reduce the driver's demand."""
-    return min(torque, max(Tb_driver, 0.0)) if p.modulating else torque
+    """In modulating use the ABS can only reduce the driver's demand (``modulation.cap_by_driver``)."""
+    return modulation.cap_by_driver(torque, Tb_driver) if p.modulating else torque
 
 
 def torque_rate(T: float, target: float, p: ActuatorParams) -> float:
@@ -123,7 +124,7 @@ def valve_rate(valve: int, p: ActuatorParams) -> float:
 def pressure_limit(Tb_driver: float, p: ActuatorParams) -> float:
     """Highest wheel pressure [bar]: T_max/K_p, and the driver's (master cylinder) pressure if modulating."""
     top = p.Tb_max / p.K_p
-    return min(top, max(Tb_driver, 0.0) / p.K_p) if p.modulating else top
+    return min(top, modulation.driver_limit(Tb_driver) / p.K_p) if p.modulating else top
 
 
 def pressure_step(pressure: float, valve: int, Tb_driver: float, h: float, p: ActuatorParams) -> float:

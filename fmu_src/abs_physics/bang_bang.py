@@ -16,6 +16,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from . import modulation, slip
 from .errors import require_range
 
 LBF_FT = 4.4482216152605 * 0.3048  # N m per lbf ft
@@ -54,15 +55,15 @@ class BangBangState:
 
 
 def sample(state: BangBangState, v: float, omega: float, p: BangBangParams) -> BangBangState:
-    slip = (v - p.R * omega) / max(abs(v), p.v_eps) if p.enabled else 0.0
-    error = p.slip_d - slip
+    measured = float(slip.braking_slip(v, omega, p.R, p.v_eps)) if p.enabled else 0.0
+    error = p.slip_d - measured
     return BangBangState(1.0 if error >= 0.0 else -1.0, state.y, state.P)
 
 
 def pressure_cap(Tb_driver: float, modulating: bool, p: BangBangParams) -> float:
     """The integrator's upper limit: P_max, and in modulating use the driver's (master-cylinder)
     pressure, so the pressure cannot wind up above what the driver supplies."""
-    return min(p.P_max, max(Tb_driver, 0.0) / p.Kf) if modulating else p.P_max
+    return min(p.P_max, modulation.driver_limit(Tb_driver) / p.Kf) if modulating else p.P_max
 
 
 def flow(state: BangBangState, dt: float, p: BangBangParams, cap: float | None = None) -> BangBangState:

@@ -26,6 +26,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 
+from . import modulation, slip
 from .errors import require_range
 
 
@@ -71,15 +72,15 @@ def sample(state: PIState, v: float, omega: float, Tb_driver: float, lam_star: f
     """One controller sample: the new state, whose Tb_cmd holds until the next sample."""
     if abs(v) < p.v_eps:
         if p.modulating:
-            cap = max(Tb_driver, 0.0)
+            cap = modulation.driver_limit(Tb_driver)
             return PIState(cap, cap, state.slip_ref, False)
         return replace(state, active=False)
-    slip = (v - p.R * omega) / max(abs(v), p.v_eps)
+    measured = float(slip.braking_slip(v, omega, p.R, p.v_eps))
     ref = min(lam_star, p.slip_max)
-    error = ref - slip
+    error = ref - measured
     integral = state.integral + p.Ki * p.Ts * error
     command = p.Kp * error + integral
-    cap = max(Tb_driver, 0.0) if p.modulating else p.Tb_max
+    cap = modulation.driver_limit(Tb_driver) if p.modulating else p.Tb_max
     if p.modulating and command >= cap:
         # not intervening: the driver's demand passes; the integrator tracks it (bumpless)
         return PIState(cap - p.Kp * error, cap, ref, False)

@@ -28,6 +28,7 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
+from . import modulation
 from .errors import require_range
 from .lugre import LuGreParams, stribeck
 
@@ -101,5 +102,5 @@ def sample(state: SMCState, z: float, v: float, omega: float, Tb_driver: float, 
     active = True
     if p.modulating:
         active = torque < Tb_driver
-        torque = min(torque, max(Tb_driver, 0.0))
+        torque = modulation.cap_by_driver(torque, Tb_driver)
     return SMCState(lam_max, Pb, torque, p.delta * lam_max, active, s)

@@ -13,12 +13,8 @@ from __future__ import annotations
 import numpy as np
 
 from abs_physics import actuator as act
-from abs_physics import bang_bang as bb
 from abs_physics import lugre_distributed, lugre_lumped, lugre_steady, magic_formula, road, slip, slip_table
-from abs_physics import pi_controller as pi
 from abs_physics import quarter_car as car
-from abs_physics import rule_based as rb
-from abs_physics import sliding_mode as smc
 from abs_physics.presets import lugre_params, magic_formula_coefficients
 
 
@@ -258,89 +254,6 @@ class SlipTableBlock(_TireBlock):
         return slip_table.mu(slip.iso_slip(u["v"], u["omega"], self.R, self.v_eps), u["theta"], self.table)
 
 
-class _SampledBlock(Block):
-    """A controller: discrete state updated at t0 + k Ts, outputs held in between."""
-
-    def outputs(self, t, x, u):
-        return {name: getattr(self.state, name) for name in ("Tb_cmd", "slip_ref", "active")}
-
-
-class PIBlock(_SampledBlock):
-    def __init__(self, name, values):
-        super().__init__(name, values)
-        self.p = pi.PIParams.from_values(values)
-        self.sample_period = self.p.Ts
-        self.table = lugre_steady.peak_table(lugre_params(values).validated(), int(values["patch_edges"]),
-                                             float(values["theta_hat"]))
-        self.state = pi.PIState()
-
-    def sample(self, t, x, u):
-        self.state = pi.sample(self.state, u["v"], u["omega"], u["Tb_driver"], self.table.slip(u["v"]), self.p)
-
-
-class SMCBlock(_SampledBlock):
-    def __init__(self, name, values):
-        super().__init__(name, values)
-        self.p = smc.SMCParams.from_values(values)
-        self.sample_period = self.p.Ts
-        self.table = lugre_steady.peak_table(self.p.lugre, int(values["patch_edges"]), float(values["theta_hat"]))
-        self.state = smc.SMCState(lam_prev=0.0)
-
-    def initial(self, t0, u):
-        self.state = smc.SMCState(lam_prev=self.table.slip(u["v"]))
-        return np.zeros(0)
-
-    def outputs(self, t, x, u):
-        return {**super().outputs(t, x, u), "surface": self.state.surface}
-
-    def sample(self, t, x, u):
-        self.state = smc.sample(self.state, u["z"], u["v"], u["omega"], u["Tb_driver"],
-                                self.table.slip(u["v"]), self.p)
-
-
-class RuleBlock(_SampledBlock):
-    def __init__(self, name, values):
-        super().__init__(name, values)
-        self.p = rb.RuleParams.from_values(values)
-        self.sample_period = self.p.Ts
-        self.state = rb.RuleState()
-
-    def initial(self, t0, u):
-        self.state = rb.initial(u["omega"], self.p)
-        return np.zeros(0)
-
-    def outputs(self, t, x, u):
-        s = self.state
-        return {"valve": s.valve, "slip_ref": self.p.slip_1, "active": s.active, "phase": s.phase, "v_ref": s.v_ref}
-
-    def sample(self, t, x, u):
-        self.state = rb.sample(self.state, u["omega"], u["Tb_driver"], self.p)
-
-
-class BangBangBlock(_SampledBlock):
-    n = 2  # lag output y, pressure P
-
-    def __init__(self, name, values):
-        super().__init__(name, values)
-        self.p = bb.BangBangParams.from_values(values)
-        self.modulating = bool(values["modulating"])
-        self.sample_period = self.p.Ts
-        self.u = 1.0
-
-    def outputs(self, t, x, u):
-        torque = bb.torque(bb.BangBangState(self.u, x[0], x[1]), self.p)
-        if self.modulating:
-            return {"Tb_cmd": min(torque, u["Tb_driver"]), "slip_ref": self.p.slip_d, "active": torque < u["Tb_driver"]}
-        return {"Tb_cmd": torque, "slip_ref": self.p.slip_d, "active": self.p.enabled}
-
-    def rates(self, t, x, u):
-        cap = bb.pressure_cap(u["Tb_driver"], self.modulating, self.p)
-        return np.array(bb.rates(bb.BangBangState(self.u, x[0], x[1]), self.p, cap))
-
-    def sample(self, t, x, u):
-        self.u = bb.sample(bb.BangBangState(self.u, x[0], x[1]), u["v"], u["omega"], self.p).u
-
-
 BLOCKS = {
     "Road": RoadBlock,
     "BrakeActuator": ActuatorBlock,
@@ -350,8 +263,4 @@ BLOCKS = {
     "LuGreLumpedTire": LuGreLumpedBlock,
     "LuGreDistributedTire": LuGreDistributedBlock,
     "SlipTableTire": SlipTableBlock,
-    "PIController": PIBlock,
-    "SlidingModeController": SMCBlock,
-    "RuleBasedABS": RuleBlock,
-    "BangBangABS": BangBangBlock,
 }

@@ -226,6 +226,8 @@ def test_controller_state_save_restore(instance, model, inputs):
     ("RuleBasedABS", dict(slip_1=1.2), "slip_1 = 1.2 is out of range"),
     ("BangBangABS", dict(T_B=0.0), "T_B = 0 is out of range"),
     ("BangBangABS", dict(slip_d=1.5), "slip_d = 1.5 is out of range"),
+    ("PIController", dict(patch_edges=3), "patch_edges = 3 is not a known value: allowed one of 1, 2"),
+    ("SlidingModeController", dict(theta_hat=0.0), "theta_hat = 0 is out of range: allowed (0, inf)"),
 ])
 def test_bad_controller_parameters_give_fmi2error(instance, model, values, message):
     inst = instance(model, "abs")
@@ -233,3 +235,82 @@ def test_bad_controller_parameters_give_fmi2error(instance, model, values, messa
         inst.initialize(**values)
     assert caught.value.status == 3
     assert any(message in m for m in caught.value.messages), caught.value.messages
+
+
+# ------------------------------------------------------------------ one physics object per controller
+SAMPLED = ("PIController", "SlidingModeController", "RuleBasedABS", "BangBangABS")
+
+
+def _defaults(model, **changes):
+    """The effective parameter values of a fresh FMU of ``model`` (start values, its default preset)."""
+    from abs_cosim.build import load_slave_class
+    from abs_physics.presets import apply_preset
+
+    slave = load_slave_class(model)
+    values = {v.name: v.start for v in slave.VARIABLES if v.kind == "parameter"} | changes
+    return apply_preset(values, slave.PRESETS, slave.DEFAULT_PRESET) if slave.PRESETS else values
+
+
+@pytest.mark.parametrize("model", SAMPLED)
+def test_the_fmu_is_its_registered_physics_object(instance, model):
+    """The adapter's PHYSICS is the registered class (the reference's, whose controller blocks are gone),
+    and the FMU's outputs are that object's, driven by hand at its samples, to the last bit."""
+    from abs_cosim import reference_blocks
+    from abs_cosim.build import load_slave_class
+    from abs_physics.registry import MODELS
+
+    assert load_slave_class(model).PHYSICS is MODELS[model] and model not in reference_blocks.BLOCKS
+    h = 2.0 ** -10  # s: step and sample instants exact in binary, so the by-hand run steps the same h
+    settings = {"Ts": 2 * h, **({"modulating": True} if MODELS[model].HAS_MODULATING else {})}
+    physics = MODELS[model].from_values(_defaults(model, **settings))
+    inst = instance(model, "abs")
+    u = {"omega": 25.0 / 0.326, "v": 25.0, "Tb_driver": 1500.0} | ({"z": -0.002} if model == "SlidingModeController" else {})
+    inst.initialize(**settings, **u)
+    outputs = list(physics.outputs(0.0, physics.initial(u), u))
+    x, d = physics.initial(u), physics.initial_discrete(u)
+    fmu_rows, hand_rows = [], []
+    for k in range(60):
+        u = dict(u, omega=(0.8 + 0.15 * math.sin(k / 4)) * 25.0 / 0.326, Tb_driver=1500.0 + 20.0 * k)
+        inst.set(**u)
+        fmu_rows.append(inst.get(*outputs))
+        if k % 2 == 0:
+            d = physics.sample(k * h, x, u, d)
+        hand_rows.append([physics.outputs(k * h, x, u, d)[name] for name in outputs])
+        inst.step(k * h, h)
+        x = physics.step(k * h, h, x, u, d)
+    assert fmu_rows == hand_rows
+    assert len({tuple(r) for r in fmu_rows}) > 10  # the inputs really moved the outputs
+
+
+@pytest.mark.parametrize("model, values, message", [
+    ("PIController", dict(theta_hat=0.0), "theta_hat = 0 is out of range: allowed (0, inf)"),
+    ("PIController", dict(patch_edges=3), "patch_edges = 3 is not a known value: allowed one of 1, 2"),
+    ("PIController", dict(Ts=0.0), "Ts = 0 is out of range: allowed (0, inf)"),
+    ("SlidingModeController", dict(theta_hat=-1.0), "theta_hat = -1 is out of range: allowed (0, inf)"),
+    ("SlidingModeController", dict(patch_edges=0), "patch_edges = 0 is not a known value"),
+    ("RuleBasedABS", dict(Ts=-1.0), "Ts = -1 is out of range"),
+    ("BangBangABS", dict(R=0.0), "R = 0 is out of range"),
+])
+def test_the_physics_object_refuses_what_the_fmu_refuses(model, values, message):
+    """Every check is in from_values, so the reference engine (which builds the same object from a
+    scenario's values without any FMU taking them) refuses them too."""
+    from abs_physics.errors import ParameterError
+    from abs_physics.registry import MODELS
+
+    with pytest.raises(ParameterError) as caught:
+        MODELS[model].from_values(_defaults(model, **values))
+    assert message in str(caught.value)
+
+
+def test_the_reference_engine_refuses_a_bad_controller_parameter(built_fmus):
+    from abs_cosim.reference import Reference
+    from abs_cosim.loading import load
+    from abs_cosim.system import build_system
+    from abs_physics.errors import ParameterError
+
+    system = build_system(load("thesis-pi"))
+    try:
+        with pytest.raises(ParameterError, match=r"theta_hat = 0 is out of range: allowed \(0, inf\)"):
+            Reference(system).run({"abs": {"theta_hat": 0.0}})
+    finally:
+        system.close()

@@ -1,19 +1,17 @@
 """BangBangABS: the bang-bang slip controller of MathWorks' ABS example (sldemo_absbrake), as an FMI 2.0 slave.
 
-Thin adapter: ports and parameters here, the law in ``abs_physics.bang_bang``.
+Thin adapter: ports and parameters here, the physics is ``abs_physics.bang_bang.BangBangABS``.
 """
-
-from types import SimpleNamespace
 
 from abs_fmu.controller import SAMPLING_PARAMETERS, SampledController, controller_inputs, torque_outputs
 from abs_fmu.slave import Var
 from abs_physics import bang_bang as bb
-from abs_physics import modulation
 
 
 class BangBangABS(SampledController):
     """sign(lambda_d - lambda) through a first-order hydraulic lag into a pressure integrator."""
 
+    PHYSICS = bb.BangBangABS
     description = "Bang-bang slip controller with hydraulic lag and pressure integrator (MathWorks sldemo_absbrake)"
     # the page's plot: a car brake's build rate (abs-cosim compare's), so the 0.1 s show the torque turn at
     # slip_d; the example's own 136 N m/s reaches 5 N m in that time
@@ -34,24 +32,3 @@ class BangBangABS(SampledController):
         Var("Kf", "parameter", start=1.0, unit="1", description="torque per pressure (K_f)"),
         Var("enabled", "parameter", type="Boolean", start=True, description="the example's ctrl: true ABS on, false off"),
     )
-
-    def build_model(self, values):
-        params = bb.BangBangParams.from_values(values)
-        return SimpleNamespace(Ts=params.Ts, bb=params, modulating=bool(values["modulating"]))
-
-    def controller_initial(self, model):
-        return bb.BangBangState()
-
-    def controller_sample(self, model, state):
-        return bb.sample(state, self.v, self.omega, model.bb)
-
-    def controller_flow(self, model, state, dt):
-        return bb.flow(state, dt, model.bb, bb.pressure_cap(self.Tb_driver, model.modulating, model.bb))
-
-    def controller_output(self, model, state, name):
-        torque = bb.torque(state, model.bb)
-        if name == "Tb_cmd":
-            return modulation.cap_by_driver(torque, self.Tb_driver) if model.modulating else torque
-        if name == "slip_ref":
-            return model.bb.slip_d
-        return torque < self.Tb_driver if model.modulating else model.bb.enabled

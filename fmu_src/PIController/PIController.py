@@ -1,17 +1,13 @@
 """PIController: the PI slip controller of Ch. IV (Appendix C) as an FMI 2.0 slave.
 
-Thin adapter: ports and parameters here, the control law in ``abs_physics.pi_controller``.
+Thin adapter: ports and parameters here, the physics is ``abs_physics.pi_controller.PIController``.
 """
-
-from types import SimpleNamespace
 
 from abs_fmu.controller import SAMPLING_PARAMETERS, SampledController, controller_inputs, torque_outputs
 from abs_fmu.slave import Var
 from abs_fmu.tire import CONTROLLER_LUGRE_PARAMETERS
-from abs_physics import pi_controller as pi
-from abs_physics.errors import require_range
-from abs_physics.lugre_steady import peak_table
-from abs_physics.presets import PI_PRESETS, lugre_params
+from abs_physics import pi_controller
+from abs_physics.presets import PI_PRESETS
 
 _D = PI_PRESETS["consistent"].values
 
@@ -19,9 +15,8 @@ _D = PI_PRESETS["consistent"].values
 class PIController(SampledController):
     """PI control of the braking slip towards lambda* of the controller's own LuGre model."""
 
+    PHYSICS = pi_controller.PIController
     description = "PI slip controller with a model-based optimal-slip reference (Gao, Ch. IV, Appendix C)"
-    PRESETS = {name: p.values for name, p in PI_PRESETS.items()}
-    DEFAULT_PRESET = "consistent"
     VARIABLES = (
         *controller_inputs(),
         *torque_outputs(("omega", "v", "Tb_driver")),
@@ -42,15 +37,3 @@ class PIController(SampledController):
             description="the lambda* curve: 2 = eq. 3.4.11 (Table 4.3), 1 = Appendix C's (as coded)"),
         *CONTROLLER_LUGRE_PARAMETERS,
     )
-
-    def build_model(self, values):
-        params = pi.PIParams.from_values(values)
-        theta_hat = require_range("theta_hat", values["theta_hat"], 0.0, None, lo_open=True)
-        table = peak_table(lugre_params(values).validated(), int(values["patch_edges"]), theta_hat)
-        return SimpleNamespace(Ts=params.Ts, pi=params, table=table)
-
-    def controller_initial(self, model):
-        return pi.PIState()
-
-    def controller_sample(self, model, state):
-        return pi.sample(state, self.v, self.omega, self.Tb_driver, model.table.slip(self.v), model.pi)

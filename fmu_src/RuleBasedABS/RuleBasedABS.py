@@ -1,18 +1,17 @@
 """RuleBasedABS: a production-style phase-logic ABS on wheel speed alone, as an FMI 2.0 slave.
 
-Thin adapter: ports and parameters here, the logic in ``abs_physics.rule_based``.
+Thin adapter: ports and parameters here, the physics is ``abs_physics.rule_based.RuleBasedABS``.
 """
-
-from types import SimpleNamespace
 
 from abs_fmu.controller import SampledController, controller_inputs
 from abs_fmu.slave import Var
-from abs_physics import rule_based as rb
+from abs_physics import rule_based
 
 
 class RuleBasedABS(SampledController):
     """Bosch-style control cycle: hold, dump, re-apply on wheel-acceleration and slip thresholds."""
 
+    PHYSICS = rule_based.RuleBasedABS
     description = "Rule-based ABS: wheel-acceleration/slip phase logic driving a 5-state valve (Bosch cycle)"
     _DEPENDS = ("omega", "Tb_driver")
     # a wheel decelerating at 49 m/s^2 at the rim (omega -150 rad/s^2): build, hold at -a, dump past lambda_1
@@ -40,18 +39,3 @@ class RuleBasedABS(SampledController):
         Var("tau_f", "parameter", start=0.01, unit="s", description="filter time constant of the wheel acceleration"),
         Var("v_off", "parameter", start=1.5, unit="m/s", description="below this reference speed the driver's pressure passes"),
     )
-
-    def build_model(self, values):
-        params = rb.RuleParams.from_values(values)
-        return SimpleNamespace(Ts=params.Ts, rule=params)
-
-    def controller_initial(self, model):
-        return rb.initial(self.omega, model.rule)
-
-    def controller_sample(self, model, state):
-        return rb.sample(state, self.omega, self.Tb_driver, model.rule)
-
-    def controller_output(self, model, state, name):
-        if name == "slip_ref":
-            return model.rule.slip_1
-        return state.phase if name == "phase" else getattr(state, name)

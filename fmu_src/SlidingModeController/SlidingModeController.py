@@ -1,16 +1,12 @@
 """SlidingModeController: the sliding-mode slip controller of Ch. V (Appendix D) as an FMI 2.0 slave.
 
-Thin adapter: ports and parameters here, the control law in ``abs_physics.sliding_mode``.
+Thin adapter: ports and parameters here, the physics is ``abs_physics.sliding_mode.SlidingModeController``.
 """
-
-from types import SimpleNamespace
 
 from abs_fmu.controller import SAMPLING_PARAMETERS, SampledController, controller_inputs, torque_outputs
 from abs_fmu.slave import Var
 from abs_fmu.tire import CONTROLLER_LUGRE_PARAMETERS
-from abs_physics import sliding_mode as smc
-from abs_physics.errors import require_range
-from abs_physics.lugre_steady import peak_table
+from abs_physics import sliding_mode
 from abs_physics.presets import SMC_PRESETS
 
 _D = SMC_PRESETS["thesis-as-coded"].values
@@ -19,9 +15,8 @@ _D = SMC_PRESETS["thesis-as-coded"].values
 class SlidingModeController(SampledController):
     """Sliding-mode control of the slip on the surface x3 + delta lambda_max x2 (eq. 5.17)."""
 
+    PHYSICS = sliding_mode.SlidingModeController
     description = "Sliding-mode slip controller on the lumped LuGre plant (Gao, Ch. V, Appendix D)"
-    PRESETS = {name: p.values for name, p in SMC_PRESETS.items()}
-    DEFAULT_PRESET = "thesis-as-coded"
     _DEPENDS = ("omega", "v", "Tb_driver", "z")
     VARIABLES = (
         *controller_inputs(z=True),
@@ -53,15 +48,3 @@ class SlidingModeController(SampledController):
             description="the lambda_max curve: 2 = eq. 3.4.11 (Appendix D), 1 = Appendix C's"),
         *CONTROLLER_LUGRE_PARAMETERS,
     )
-
-    def build_model(self, values):
-        params = smc.SMCParams.from_values(values)
-        theta_hat = require_range("theta_hat", values["theta_hat"], 0.0, None, lo_open=True)
-        table = peak_table(params.lugre, int(values["patch_edges"]), theta_hat)
-        return SimpleNamespace(Ts=params.Ts, smc=params, table=table)
-
-    def controller_initial(self, model):
-        return smc.SMCState(lam_prev=model.table.slip(self.v))
-
-    def controller_sample(self, model, state):
-        return smc.sample(state, self.z, self.v, self.omega, self.Tb_driver, model.table.slip(self.v), model.smc)

@@ -3,23 +3,26 @@
 Ports (DESIGN section 3): inputs omega, v (true or estimated reference speed) and Tb_driver (the
 sliding-mode controller also reads the tire's z); outputs Tb_cmd (or valve), slip_ref and active.
 
+The physics is the adapter's ``PHYSICS``, an ``abs_physics.controller.Sampled`` model (the object the
+reference engine uses too): its discrete state d is the control law's, updated by ``sample``; its
+continuous state x (the bang-bang controller's hydraulic lag and pressure) is advanced by ``step``.
+
 Sampling. A controller samples at t0 + n Ts (integer n, no drift) and holds its outputs until the
 next sample. At a sample instant its outputs are those of the sample taken with the inputs of that
 instant -- computed when read, so they depend directly on the inputs, as ModelStructure declares,
 and reach the actuator in the same communication point (as in the thesis's loops, which compute the
 torque at the start of each 5 ms interval and apply it over the interval). The state changes only in
 doStep, which commits the sample with the inputs held over the step, and takes any further samples
-that fall inside a long step with those held inputs. Continuous parts (the bang-bang controller's
-hydraulic lag) are advanced exactly between samples by ``controller_flow``.
+that fall inside a long step with those held inputs. Between samples the continuous parts are
+stepped exactly (``step`` over each stretch between sample instants).
 """
 
 from __future__ import annotations
 
-import dataclasses
-
 from pythonfmu import DefaultExperiment
 
-from .slave import AbsSlave, Var
+from .model_slave import ModelSlave
+from .slave import Var
 
 
 #: what each input means to a controller that uses it as the PI controller does; a controller
@@ -66,75 +69,57 @@ SAMPLING_PARAMETERS = (
 )
 
 
-class SampledController(AbsSlave):
-    """Base of the controllers: sampling, zero-order hold and state handling."""
+class SampledController(ModelSlave):
+    """Base of the sampled controllers' adapters: sampling and zero-order hold around ``PHYSICS``."""
 
     default_experiment = DefaultExperiment(start_time=0.0, stop_time=0.1, step_size=1e-3)
     # a braking wheel whose slip grows from 0 to about 30 % in 0.1 s under a 2000 N m request
     EXAMPLE_INPUTS = {"v": -10.0, "omega": -150.0}
 
     def __init__(self, **kwargs):
-        self.cstate = None
         self.start = 0.0
-        self.time = 0.0
         self.n = 0  # index of the next sample not yet committed
         super().__init__(**kwargs)
 
-    # ---------------------------------------------------------------- hooks
-    def controller_initial(self, model):
-        raise NotImplementedError
-
-    def controller_sample(self, model, state):
-        """The state after a sample with the current inputs."""
-        raise NotImplementedError
-
-    def controller_flow(self, model, state, dt: float):
-        """Continuous parts over dt between samples (default: none)."""
-        return state
-
-    def controller_output(self, model, state, name: str):
-        return getattr(state, name)
-
-    # ------------------------------------------------------------- sampling
     def setup_experiment(self, start_time, stop_time=None, tolerance=None):
-        self.start = self.time = float(start_time)
+        super().setup_experiment(start_time, stop_time, tolerance)
+        self.start = self.time
 
     def initialize_state(self, model):
-        self.cstate = self.controller_initial(model)
+        super().initialize_state(model)
         self.n = 0
 
     def _next_sample(self, model) -> float:
-        return self.start + self.n * model.Ts
+        return self.start + self.n * model.sample_period
 
     def _due(self, model, time: float) -> bool:
-        return self._next_sample(model) <= time + 1e-9 * model.Ts
+        return self._next_sample(model) <= time + 1e-9 * model.sample_period
 
-    def output_value(self, model, name):
-        state = self.cstate if self._initialised else self.controller_initial(model)
-        if self._due(model, self.time):
-            state = self.controller_sample(model, state)  # the sample of this instant, not committed yet
-        return self.controller_output(model, state, name)
+    def current_state(self, model):
+        x, d = super().current_state(model)
+        if self._due(model, self.time):  # the sample of this instant, not committed yet
+            d = model.sample(self._next_sample(model), x, self.inputs(), d)
+        return x, d
 
     def advance(self, model, t, h):
-        end, time = t + h, t
+        end, time, u = t + h, t, self.inputs()
         while True:
             if self._due(model, time):
-                self.cstate = self.controller_sample(model, self.cstate)
+                self.d = model.sample(self._next_sample(model), self.x, u, self.d)
                 self.n += 1
                 continue
             segment_end = min(end, self._next_sample(model))
             if segment_end > time:
-                self.cstate = self.controller_flow(model, self.cstate, segment_end - time)
+                self.x = list(model.step(time, segment_end - time, self.x, u, self.d))
                 time = segment_end
             if time >= end - 1e-12 * max(1.0, abs(end)):
                 break
         self.time = end
+        self._outputs = None
 
     def save_state(self):
-        return {"cstate": dataclasses.asdict(self.cstate) if self.cstate is not None else None,
-                "n": self.n, "time": self.time, "start": self.start}
+        return {**super().save_state(), "n": self.n, "start": self.start}
 
     def load_state(self, state):
-        model = self._built_model()
-        self.cstate = None if state["cstate"] is None else type(self.controller_initial(model))(**state["cstate"])
-        self.n, self.time, self.start = int(state["n"]), float(state["time"]), float(state["start"])
+        super().load_state(state)
+        self.n, self.start = int(state["n"]), float(state["start"])

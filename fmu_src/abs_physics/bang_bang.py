@@ -17,6 +17,7 @@ import math
 from dataclasses import dataclass
 
 from . import modulation, slip
+from .controller import Sampled
 from .errors import require_range
 
 LBF_FT = 4.4482216152605 * 0.3048  # N m per lbf ft
@@ -90,3 +91,52 @@ def rates(state: BangBangState, p: BangBangParams, cap: float | None = None) -> 
 
 def torque(state: BangBangState, p: BangBangParams) -> float:
     return p.Kf * state.P
+
+
+@dataclass(frozen=True)
+class BangBangABS(Sampled):
+    """x = [y, P], the lag's output and the pressure (solved exactly between samples by ``flow``; the
+    reference integrates ``rates``); d = the held sign u. It models the brake's hydraulics itself, so
+    "no ABS" keeps it and bypasses the relay (``enabled = false``, MathWorks' ctrl = 0)."""
+
+    MODEL = "BangBangABS"
+    HAS_MODULATING = True
+    SWITCH_OFF = {"enabled": False}
+    SWITCH_OFF_LABEL = "no ABS: relay bypassed, full pressure demand (MathWorks' ctrl = 0)"
+    n = 2
+    params: BangBangParams
+    modulating: bool
+
+    @classmethod
+    def from_values(cls, values):
+        return cls(BangBangParams.from_values(values), bool(values["modulating"]))
+
+    def _state(self, x, d) -> BangBangState:
+        return BangBangState(d, x[0], x[1])
+
+    def _cap(self, u) -> float:
+        return pressure_cap(u["Tb_driver"], self.modulating, self.params)
+
+    def initial(self, u):
+        start = BangBangState()
+        return [start.y, start.P]
+
+    def initial_discrete(self, u):
+        return BangBangState().u
+
+    def sample(self, t, x, u, d):
+        return sample(self._state(x, d), u["v"], u["omega"], self.params).u
+
+    def step(self, t, h, x, u, d=None):
+        s = flow(self._state(x, d), h, self.params, self._cap(u))
+        return [s.y, s.P]
+
+    def derivatives(self, t, x, u, d=None):
+        return list(rates(self._state(x, d), self.params, self._cap(u)))
+
+    def held(self, x, u, d):
+        T = torque(self._state(x, d), self.params)
+        if self.modulating:
+            return {"Tb_cmd": modulation.cap_by_driver(T, u["Tb_driver"]), "slip_ref": self.params.slip_d,
+                    "active": T < u["Tb_driver"]}
+        return {"Tb_cmd": T, "slip_ref": self.params.slip_d, "active": self.params.enabled}

@@ -2,14 +2,14 @@
 
 from __future__ import annotations
 
-from .model import Model
+from .controller import Controller
 
 
-class NoABS(Model):
+class NoABS(Controller):
     """Tb_cmd = Tb_driver, no slip target, never active."""
 
     MODEL = "NoABS"
-    ROLE = "controller"
+    TAKES_RADIUS = False
 
     @classmethod
     def from_values(cls, values):

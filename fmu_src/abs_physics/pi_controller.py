@@ -27,7 +27,11 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 from . import modulation, slip
-from .errors import require_range
+from .controller import Sampled
+from .errors import require_choice, require_range
+from .lugre_steady import peak_table
+from .peak import PeakTable
+from .presets import PI_PRESETS, lugre_params
 
 
 @dataclass(frozen=True)
@@ -88,3 +92,31 @@ def sample(state: PIState, v: float, omega: float, Tb_driver: float, lam_star: f
         integral = state.integral
         command = p.Kp * error + integral
     return replace(state, integral=integral, Tb_cmd=min(max(command, 0.0), cap), slip_ref=ref, active=True)
+
+
+@dataclass(frozen=True)
+class PIController(Sampled):
+    """The PI controller: d is its ``PIState``; lambda* from its own steady LuGre curve (``peak_table``)."""
+
+    MODEL = "PIController"
+    PRESETS = {name: p.values for name, p in PI_PRESETS.items()}
+    DEFAULT_PRESET = "consistent"
+    HAS_MODULATING = True
+    params: PIParams
+    table: PeakTable
+
+    @classmethod
+    def from_values(cls, values):
+        params = PIParams.from_values(values)
+        theta_hat = require_range("theta_hat", values["theta_hat"], 0.0, None, lo_open=True)
+        edges = int(require_choice("patch_edges", values["patch_edges"], (1, 2)))
+        return cls(params, peak_table(lugre_params(values).validated(), edges, theta_hat))
+
+    def initial_discrete(self, u):
+        return PIState()
+
+    def sample(self, t, x, u, d):
+        return sample(d, u["v"], u["omega"], u["Tb_driver"], self.table.slip(u["v"]), self.params)
+
+    def held(self, x, u, d):
+        return {"Tb_cmd": d.Tb_cmd, "slip_ref": d.slip_ref, "active": d.active}

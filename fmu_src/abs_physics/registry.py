@@ -8,12 +8,20 @@ scenario resolves, the mu-slip curves and the tests find the model here.
 
 from __future__ import annotations
 
+from .bang_bang import BangBangABS
 from .driver import Driver
 from .model import Model
 from .no_abs import NoABS
+from .pi_controller import PIController
+from .rule_based import RuleBasedABS
+from .sliding_mode import SlidingModeController
 
 MODELS: dict[str, type[Model]] = {m.MODEL: m for m in (
     Driver,
+    PIController,
+    SlidingModeController,
+    RuleBasedABS,
+    BangBangABS,
     NoABS,
 )}
 

@@ -43,6 +43,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, fields, replace
 
+from .controller import Sampled
 from .errors import ParameterError, require_range
 
 BUILD, HOLD1, DUMP, HOLD2, FAST, HOLD3, SLOW = range(7)
@@ -148,3 +149,26 @@ def _next_phase(phase: int, a_w: float, slip: float, spun_up: bool, p: RuleParam
     if phase == HOLD3:
         return SLOW if a_w < p.a_plus else HOLD3
     return DUMP if a_w < -p.a_minus else SLOW  # SLOW
+
+
+@dataclass(frozen=True)
+class RuleBasedABS(Sampled):
+    """The phase logic: d is its ``RuleState`` (started from the wheel speed); it reads omega and
+    Tb_driver only and drives valves, so it has no modulating use of its own (the modulator caps)."""
+
+    MODEL = "RuleBasedABS"
+    params: RuleParams
+
+    @classmethod
+    def from_values(cls, values):
+        return cls(RuleParams.from_values(values))
+
+    def initial_discrete(self, u):
+        return initial(u["omega"], self.params)
+
+    def sample(self, t, x, u, d):
+        return sample(d, u["omega"], u["Tb_driver"], self.params)
+
+    def held(self, x, u, d):
+        return {"valve": d.valve, "slip_ref": self.params.slip_1, "active": d.active, "phase": d.phase,
+                "v_ref": d.v_ref}

@@ -29,8 +29,12 @@ from dataclasses import dataclass, fields
 import numpy as np
 
 from . import modulation
-from .errors import require_range
+from .controller import Sampled
+from .errors import require_choice, require_range
 from .lugre import LuGreParams, stribeck
+from .lugre_steady import peak_table
+from .peak import PeakTable
+from .presets import SMC_PRESETS, lugre_params
 
 
 @dataclass(frozen=True)
@@ -63,8 +67,6 @@ class SMCParams:
 
     @classmethod
     def from_values(cls, values: dict) -> "SMCParams":
-        from .presets import lugre_params
-
         numbers = {f.name: float(values[f.name]) for f in fields(cls) if f.name not in ("lugre", "modulating")}
         return cls(**numbers, modulating=bool(values["modulating"]), lugre=lugre_params(values)).validated()
 
@@ -104,3 +106,33 @@ def sample(state: SMCState, z: float, v: float, omega: float, Tb_driver: float, 
         active = torque < Tb_driver
         torque = modulation.cap_by_driver(torque, Tb_driver)
     return SMCState(lam_max, Pb, torque, p.delta * lam_max, active, s)
+
+
+@dataclass(frozen=True)
+class SlidingModeController(Sampled):
+    """The sliding-mode controller: d is its ``SMCState`` (lambda_max,prev starts at lambda_max(v0));
+    a model-based controller, bound to the car's mass, inertia, drag and g."""
+
+    MODEL = "SlidingModeController"
+    PRESETS = {name: p.values for name, p in SMC_PRESETS.items()}
+    DEFAULT_PRESET = "thesis-as-coded"
+    HAS_MODULATING = True
+    BINDS = {"M": "m", "J": "J", "Ca": "Ca", "G": "g"}
+    params: SMCParams
+    table: PeakTable
+
+    @classmethod
+    def from_values(cls, values):
+        params = SMCParams.from_values(values)
+        theta_hat = require_range("theta_hat", values["theta_hat"], 0.0, None, lo_open=True)
+        edges = int(require_choice("patch_edges", values["patch_edges"], (1, 2)))
+        return cls(params, peak_table(params.lugre, edges, theta_hat))
+
+    def initial_discrete(self, u):
+        return SMCState(lam_prev=self.table.slip(u["v"]))
+
+    def sample(self, t, x, u, d):
+        return sample(d, u["z"], u["v"], u["omega"], u["Tb_driver"], self.table.slip(u["v"]), self.params)
+
+    def held(self, x, u, d):
+        return {"Tb_cmd": d.Tb_cmd, "slip_ref": d.slip_ref, "active": d.active, "surface": d.surface}

@@ -1,0 +1,50 @@
+"""What every ABS controller's physics shares, and what the harness reads about a controller.
+
+A controller (DESIGN section 3: inputs omega, v, Tb_driver; outputs Tb_cmd or valve, slip_ref,
+active) is a model whose role is "controller". A sampled one (:class:`Sampled`) keeps its law's
+state as the discrete state d, updated by ``sample`` at t0 + k Ts and held in between (zero-order
+hold); continuous parts (the bang-bang controller's hydraulic lag and pressure) are its x, stepped
+exactly between samples. The FMU adapter (abs_fmu.controller.SampledController) and the reference
+engine call the same object.
+
+The class attributes say how a comparison wires a controller into a scenario
+(abs_cosim.controllers.with_controller), so that no list of model names there needs to know them.
+"""
+
+from __future__ import annotations
+
+from typing import ClassVar
+
+from .model import Model
+
+
+class Controller(Model):
+    """Base of every controller's physics."""
+
+    ROLE = "controller"
+    #: the model has an ``R`` parameter: the plant's wheel radius, bound to the car's ``R``
+    TAKES_RADIUS: ClassVar[bool] = True
+    #: the model has a ``modulating`` parameter (only reduce the driver's demand, as a real ABS)
+    HAS_MODULATING: ClassVar[bool] = False
+    #: {controller parameter: car parameter} bound to the plant's (a model-based controller)
+    BINDS: ClassVar[dict[str, str]] = {}
+    #: parameters that switch the control off while the model stays (a controller that models the
+    #: brake's hydraulics itself), and what a comparison calls that baseline; {}: "no ABS" is NoABS
+    SWITCH_OFF: ClassVar[dict] = {}
+    SWITCH_OFF_LABEL: ClassVar[str] = ""
+
+
+class Sampled(Controller):
+    """A controller sampled every ``params.Ts`` with zero-order hold (subclasses: ``params``, ``held``)."""
+
+    @property
+    def sample_period(self) -> float:
+        return self.params.Ts
+
+    def outputs(self, t, x, u, d=None):
+        """The held outputs; before the start state is known (d None) those of the start state."""
+        return self.held(x, u, self.initial_discrete(u) if d is None else d)
+
+    def held(self, x, u, d) -> dict:
+        """Every output from the continuous state x, the inputs and the held discrete state d."""
+        raise NotImplementedError

@@ -4,14 +4,16 @@ Every controller of ours has the ports of its role (DESIGN section 3), so swappi
 a matter of its FMU, a few parameters and which actuator input it drives: a torque command goes to
 the actuator's ``Tb_cmd`` (torque mode), a valve state to ``valve`` (valve mode). A model-based
 controller is bound to the plant's wheel radius (and the sliding-mode controller to the car's mass,
-inertia, drag and g: ``M = "@car.m"``), as an engineer would configure it for the car. The inputs
+inertia, drag and g: ``M = "@car.m"``), as an engineer would configure it for the car. What each
+model takes (``R``, ``modulating``, the plant bindings, a switch-off) its physics class says
+(``abs_physics.controller.Controller``), read here through the registry. The inputs
 a swapped-in controller does not read (the driver's demand without a driver, the speed for the
 rule-based ABS) are declared open, as is the actuator input the new controller no longer drives.
 
 "No ABS" is the driver's demand straight to the brake (NoABS), except where the scenario's controller
-models the brake's hydraulics itself (BangBangABS: lag and pressure build-up): there the controller
-stays and only its relay is bypassed (``enabled = false``, MathWorks' ``ctrl = 0``), so the baseline
-brakes through the same hydraulic path, as in MathWorks' example.
+models the brake's hydraulics itself (its class's ``SWITCH_OFF``; BangBangABS: lag and pressure
+build-up): there the controller stays and only its relay is bypassed (``enabled = false``, MathWorks'
+``ctrl = 0``), so the baseline brakes through the same hydraulic path, as in MathWorks' example.
 """
 
 from __future__ import annotations
@@ -19,6 +21,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from fmpy import read_model_description
+
+from abs_physics.registry import MODELS
 
 from .roles import find
 from .scenario import ComponentSpec, Connection, Scenario, ScenarioError, parse_signal
@@ -38,7 +42,6 @@ class ControllerChoice:
     output: str = "Tb_cmd"        # or "valve"
     reads_speed: bool = True      # the true vehicle speed (the rule-based ABS estimates its own)
     reads_z: bool = False         # the tire's bristle deflection (sliding mode)
-    model_based: bool = False     # gets the car's m, J, Ca
 
 
 CONTROLLERS = {c.name: c for c in (
@@ -46,7 +49,7 @@ CONTROLLERS = {c.name: c for c in (
     ControllerChoice("pi", "PIController", "PI, lambda* reference (consistent)", {"preset": "consistent"}),
     ControllerChoice("pi-as-coded", "PIController", "PI as coded (Appendix C)", {"preset": "thesis-as-coded"}),
     ControllerChoice("smc", "SlidingModeController", "sliding mode (Appendix D)", {"preset": "thesis-as-coded"},
-                     reads_z=True, model_based=True),
+                     reads_z=True),
     ControllerChoice("rule-based", "RuleBasedABS", "rule-based phase logic (valves)", output="valve",
                      reads_speed=False),
     # The example's hydraulic gain (136 N m/s) would need 15 s to reach full pressure on a car brake;
@@ -56,11 +59,12 @@ CONTROLLERS = {c.name: c for c in (
 )}
 DEFAULT_SET = ("none", "pi", "smc", "rule-based", "bang-bang")
 
-#: controllers that model the brake's hydraulics themselves: "none" bypasses their relay instead of
-#: removing them -- {model: (parameters that switch the control off, label)}
-SWITCH_OFF = {
-    "BangBangABS": ({"enabled": False}, "no ABS: relay bypassed, full pressure demand (MathWorks' ctrl = 0)"),
-}
+
+def _switch_off(model: str):
+    """The physics class of a controller that models the brake's hydraulics itself ("none" bypasses its
+    relay instead of removing it: ``SWITCH_OFF``), else None (also for a model not of ours)."""
+    physics = MODELS.get(model)
+    return physics if getattr(physics, "SWITCH_OFF", None) else None
 
 
 def controller_component(scenario: Scenario) -> str:
@@ -73,9 +77,9 @@ def controller_component(scenario: Scenario) -> str:
 
 def label(scenario: Scenario, choice: str) -> str:
     """What ``choice`` is called in a comparison of ``scenario``."""
-    model = scenario.components[controller_component(scenario)].fmu
-    if choice == "none" and model in SWITCH_OFF:
-        return SWITCH_OFF[model][1]
+    switch_off = _switch_off(scenario.components[controller_component(scenario)].fmu)
+    if choice == "none" and switch_off:
+        return switch_off.SWITCH_OFF_LABEL
     return CONTROLLERS[choice].label
 
 
@@ -90,8 +94,9 @@ def with_controller(scenario: Scenario, choice: str) -> Scenario:
     sc.name = f"{scenario.name}+{choice}"
     name = controller_component(sc)
     old = sc.components[name]
-    if choice == "none" and old.fmu in SWITCH_OFF:
-        old.parameters = {**old.parameters, **SWITCH_OFF[old.fmu][0]}
+    switch_off = _switch_off(old.fmu)
+    if choice == "none" and switch_off:
+        old.parameters = {**old.parameters, **switch_off.SWITCH_OFF}
         return sc
     system = build_system(scenario)
     try:
@@ -105,13 +110,13 @@ def with_controller(scenario: Scenario, choice: str) -> Scenario:
         system.close()
     new_fmu = read_model_description(str(resolve_fmu(spec.fmu, sc)))
     inputs[name] = [v.name for v in new_fmu.modelVariables if v.causality == "input"]
-    params = dict(spec.parameters)
-    if spec.fmu != "NoABS":
+    params, physics = dict(spec.parameters), MODELS[spec.fmu]
+    if physics.TAKES_RADIUS:
         params["R"] = f"@{car.name}.R" if car else 0.326
-    if spec.fmu in ("PIController", "SlidingModeController", "BangBangABS"):
+    if physics.HAS_MODULATING:
         params["modulating"] = modulating
-    if spec.model_based and car:
-        params.update(M=f"@{car.name}.m", J=f"@{car.name}.J", Ca=f"@{car.name}.Ca", G=f"@{car.name}.g")
+    if car:
+        params.update({mine: f"@{car.name}.{theirs}" for mine, theirs in physics.BINDS.items()})
     sc.components[name] = ComponentSpec(name, spec.fmu, params, old.step_multiple, old.step)
     targets = [(c.dst, c.input) for c in sc.connections if c.src == name and c.output in ("Tb_cmd", "valve")]
     if actuator_name is not None:

@@ -6,10 +6,23 @@ import pytest
 
 from abs_cosim.build import DEFAULT_DEST, build_all
 from abs_cosim.fmi import Fmu
+from abs_physics.registry import MODELS, by_role
 
-TIRE_MODELS = ("LuGreLumpedTire", "LuGreDistributedTire", "LuGreSteadyTire", "MagicFormulaTire")
-CONTROLLER_MODELS = ("PIController", "SlidingModeController", "RuleBasedABS", "BangBangABS", "NoABS")
-ALL_MODELS = TIRE_MODELS + ("SlipTableTire", "QuarterCar", "BrakeActuator", "Road", "Driver") + CONTROLLER_MODELS
+
+def _registered(models: tuple[str, ...], today: tuple[str, ...]) -> tuple[str, ...]:
+    """``models`` from the registry once every one of ``today``'s is registered there; until then
+    ``today`` (issue 10 registers the models family by family; drop the fallback when all are in)."""
+    return models if set(today) <= set(models) else today
+
+
+#: the tires whose steady state the tire tests compute from their physics (the slip table's is its table)
+TIRE_MODELS = tuple(m for m in _registered(by_role("tire"), (
+    "LuGreLumpedTire", "LuGreDistributedTire", "LuGreSteadyTire", "MagicFormulaTire", "SlipTableTire"))
+    if m != "SlipTableTire")
+CONTROLLER_MODELS = _registered(by_role("controller"), (
+    "PIController", "SlidingModeController", "RuleBasedABS", "BangBangABS", "NoABS"))
+ALL_MODELS = _registered(tuple(MODELS), TIRE_MODELS + (
+    "SlipTableTire", "QuarterCar", "BrakeActuator", "Road", "Driver") + CONTROLLER_MODELS)
 
 
 @pytest.fixture(scope="session")

@@ -50,6 +50,32 @@ def test_swapping_rewires_each_controller(built_fmus):
     assert with_controller(load("thesis-pi"), "pi").components["abs"].parameters["modulating"] is False
 
 
+def test_how_a_controller_is_wired_in_is_its_physics_class(built_fmus, monkeypatch):
+    """R, modulating, the plant bindings and the switch-off come from the model's class attributes
+    (abs_physics.controller.Controller), read through the registry: no model list in the harness."""
+    from abs_cosim.controllers import label
+    from abs_physics.bang_bang import BangBangABS
+    from abs_physics.sliding_mode import SlidingModeController
+
+    base = load("panic-dry")
+    smc = with_controller(base, "smc").components["abs"].parameters
+    assert {k: smc[k] for k in ("R", "modulating", "M", "J", "Ca", "G")} == {
+        "R": "@car.R", "modulating": True, "M": "@car.m", "J": "@car.J", "Ca": "@car.Ca", "G": "@car.g"}
+    assert "R" not in with_controller(base, "none").components["abs"].parameters  # NoABS.TAKES_RADIUS is False
+    monkeypatch.setattr(SlidingModeController, "BINDS", {"M": "m"})
+    monkeypatch.setattr(SlidingModeController, "HAS_MODULATING", False)
+    monkeypatch.setattr(SlidingModeController, "TAKES_RADIUS", False)
+    smc = with_controller(base, "smc").components["abs"].parameters
+    assert smc == {"preset": "thesis-as-coded", "M": "@car.m"}
+    simulink = load("simulink-absbrake")
+    assert with_controller(simulink, "none").components["abs"].fmu == "BangBangABS"  # relay bypassed
+    assert with_controller(simulink, "none").components["abs"].parameters["enabled"] is False
+    assert label(simulink, "none") == BangBangABS.SWITCH_OFF_LABEL
+    monkeypatch.setattr(BangBangABS, "SWITCH_OFF", {})
+    assert with_controller(simulink, "none").components["abs"].fmu == "NoABS"
+    assert label(simulink, "none") == "no ABS (the driver's demand)"
+
+
 def simulink_example_in_its_own_units(ctrl=1):
     """sldemo_absbrake's equations, in ft, lbf, slug, s, written out independently of abs-cosim:
     the sign of the slip error held for 1 ms, RK4 at 0.1 ms inside, the wheel kept at omega >= 0.

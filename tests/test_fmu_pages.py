@@ -14,6 +14,7 @@ from abs_cosim.build import FMU_SRC, load_slave_class
 from abs_cosim.exercise import exercise_for
 from abs_cosim.docs import BEGIN, END
 from abs_physics.presets import WHEEL_RADIUS
+from abs_physics.registry import MODELS
 
 from conftest import ALL_MODELS, CONTROLLER_MODELS, TIRE_MODELS
 
@@ -46,7 +47,7 @@ def test_the_plot_shows_every_output(built_fmus, model):
         s.startswith("input ") or s.startswith("λ"))]
 
 
-@pytest.mark.parametrize("model", CONTROLLER_MODELS[:-1] + ("QuarterCar",))
+@pytest.mark.parametrize("model", [m for m in CONTROLLER_MODELS if MODELS[m].TAKES_RADIUS] + ["QuarterCar"])
 def test_a_slip_model_plots_the_braking_slip(built_fmus, model):
     """A controller's page shows the slip its inputs make against its target; the car's, its own slip."""
     assert "λ = 1 − Rω/" in _plot_alt(built_fmus[model])

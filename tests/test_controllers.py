@@ -7,7 +7,9 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from abs_cosim.fmi import FmuError
+from abs_physics import actuator as act
 from abs_physics import bang_bang as bb
+from abs_physics import modulation, slip
 from abs_physics import pi_controller as pi
 from abs_physics import rule_based as rb
 from abs_physics import sliding_mode as smc
@@ -127,6 +129,45 @@ def test_peak_table_matches_the_continuous_peak():
         assert table.slip(v) == pytest.approx(float(slip), abs=2e-5)
 
 
+def test_the_braking_slip_is_the_one_law_bit_for_bit(monkeypatch):
+    """The PI and bang-bang controllers measure lambda = (v - R omega)/max(|v|, v_eps) with
+    slip.braking_slip, which equals the expression they had written out to the last bit."""
+    rng = np.random.default_rng(10)
+    v = np.concatenate([rng.uniform(-40.0, 40.0, 200_000), [0.0, -0.0, 0.05, -0.05, 0.1]])
+    omega = rng.uniform(-150.0, 150.0, v.size)
+    R, v_eps = rng.uniform(0.2, 0.5, v.size), rng.choice([0.1, 1e-3, 0.5], v.size)
+    written_out = (v - R * omega) / np.maximum(np.abs(v), v_eps)
+    assert np.array_equal(slip.braking_slip(v, omega, R, v_eps), written_out)
+    calls = []
+    monkeypatch.setattr(slip, "braking_slip", lambda *a: calls.append(a) or 0.3)
+    s = pi.sample(pi.PIState(), 30.0, 0.9 * 30.0 / 0.326, 0.0, 0.15, AS_CODED)
+    assert s.Tb_cmd == pytest.approx((5800.0 + 320.0) * (0.15 - 0.3)) or s.Tb_cmd == 0.0
+    assert s.integral == pytest.approx(320.0 * (0.15 - 0.3))  # the error is the patched slip's
+    p = bb.BangBangParams(0.2, 135.58, 0.01, 2033.7, 1.0, 0.001, True, 0.381)
+    assert bb.sample(bb.BangBangState(), 30.0, 0.9 * 30.0 / 0.381, p).u == -1.0  # 0.3 > slip_d; true slip 0.1
+    assert calls == [(30.0, 0.9 * 30.0 / 0.326, 0.326, 0.1), (30.0, 0.9 * 30.0 / 0.381, 0.381, 0.1)]
+
+
+def test_every_modulating_cap_is_the_one_law(monkeypatch):
+    """"The ABS can only take torque away" is modulation.driver_limit / cap_by_driver for the PI, sliding-mode
+    and bang-bang controllers and the actuator; on the demands the FMUs accept (>= 0) it is min(T, T_driver),
+    and a negative demand (which only an unchecked caller can give) brakes with 0, not a negative torque."""
+    assert modulation.cap_by_driver(2500.0, 1200.0) == 1200.0 and modulation.cap_by_driver(800.0, 1200.0) == 800.0
+    assert modulation.cap_by_driver(800.0, -5.0) == 0.0
+    monkeypatch.setattr(modulation, "driver_limit", lambda Tb_driver: 123.0)
+    pi_mod = pi.PIParams.from_values({**PI_PRESETS["consistent"].values, "Tb_max": 4000.0, "modulating": True,
+                                      "R": 0.326})
+    assert pi.sample(pi.PIState(), 30.0, 30.0 / 0.326, 2000.0, 0.15, pi_mod).Tb_cmd == 123.0
+    assert pi.sample(pi.PIState(), 0.0, 0.0, 2000.0, 0.15, pi_mod).Tb_cmd == 123.0  # below the speed floor
+    p = smc.SMCParams.from_values({**SMC_PRESETS["thesis-as-coded"].values, "modulating": True})
+    s = smc.sample(smc.SMCState(lam_prev=0.15), 0.0, 25.0, 25.0 / 0.326, 2000.0, 0.15, p)  # rolling: brake
+    assert s.Tb_cmd == 123.0
+    p = bb.BangBangParams(0.2, 135.58, 0.01, 2033.7, 2.0, 0.001, True, 0.381)
+    assert bb.pressure_cap(2000.0, True, p) == 123.0 / 2.0
+    a = act.ActuatorParams(0, 0.0, 0.0, 0.0, 4000.0, True, 25.0, 1000.0, 300.0, 300.0, 1500.0)
+    assert act.cap_by_driver(2500.0, 1200.0, a) == 123.0 and act.pressure_limit(2000.0, a) == 123.0 / 25.0
+
+
 # ------------------------------------------------------------------------------- through FMPy
 def test_controller_samples_and_holds(instance):
     """Ts = 5 ms under a 1 ms master: the command changes only at t = k Ts, and at a sample instant
@@ -185,6 +226,8 @@ def test_controller_state_save_restore(instance, model, inputs):
     ("RuleBasedABS", dict(slip_1=1.2), "slip_1 = 1.2 is out of range"),
     ("BangBangABS", dict(T_B=0.0), "T_B = 0 is out of range"),
     ("BangBangABS", dict(slip_d=1.5), "slip_d = 1.5 is out of range"),
+    ("PIController", dict(patch_edges=3), "patch_edges = 3 is not a known value: allowed one of 1, 2"),
+    ("SlidingModeController", dict(theta_hat=0.0), "theta_hat = 0 is out of range: allowed (0, inf)"),
 ])
 def test_bad_controller_parameters_give_fmi2error(instance, model, values, message):
     inst = instance(model, "abs")
@@ -192,3 +235,82 @@ def test_bad_controller_parameters_give_fmi2error(instance, model, values, messa
         inst.initialize(**values)
     assert caught.value.status == 3
     assert any(message in m for m in caught.value.messages), caught.value.messages
+
+
+# ------------------------------------------------------------------ one physics object per controller
+SAMPLED = ("PIController", "SlidingModeController", "RuleBasedABS", "BangBangABS")
+
+
+def _defaults(model, **changes):
+    """The effective parameter values of a fresh FMU of ``model`` (start values, its default preset)."""
+    from abs_cosim.build import load_slave_class
+    from abs_physics.presets import apply_preset
+
+    slave = load_slave_class(model)
+    values = {v.name: v.start for v in slave.VARIABLES if v.kind == "parameter"} | changes
+    return apply_preset(values, slave.PRESETS, slave.DEFAULT_PRESET) if slave.PRESETS else values
+
+
+@pytest.mark.parametrize("model", SAMPLED)
+def test_the_fmu_is_its_registered_physics_object(instance, model):
+    """The adapter's PHYSICS is the registered class (the reference's, whose controller blocks are gone),
+    and the FMU's outputs are that object's, driven by hand at its samples, to the last bit."""
+    from abs_cosim import reference_blocks
+    from abs_cosim.build import load_slave_class
+    from abs_physics.registry import MODELS
+
+    assert load_slave_class(model).PHYSICS is MODELS[model] and model not in reference_blocks.BLOCKS
+    h = 2.0 ** -10  # s: step and sample instants exact in binary, so the by-hand run steps the same h
+    settings = {"Ts": 2 * h, **({"modulating": True} if MODELS[model].HAS_MODULATING else {})}
+    physics = MODELS[model].from_values(_defaults(model, **settings))
+    inst = instance(model, "abs")
+    u = {"omega": 25.0 / 0.326, "v": 25.0, "Tb_driver": 1500.0} | ({"z": -0.002} if model == "SlidingModeController" else {})
+    inst.initialize(**settings, **u)
+    outputs = list(physics.outputs(0.0, physics.initial(u), u))
+    x, d = physics.initial(u), physics.initial_discrete(u)
+    fmu_rows, hand_rows = [], []
+    for k in range(60):
+        u = dict(u, omega=(0.8 + 0.15 * math.sin(k / 4)) * 25.0 / 0.326, Tb_driver=1500.0 + 20.0 * k)
+        inst.set(**u)
+        fmu_rows.append(inst.get(*outputs))
+        if k % 2 == 0:
+            d = physics.sample(k * h, x, u, d)
+        hand_rows.append([physics.outputs(k * h, x, u, d)[name] for name in outputs])
+        inst.step(k * h, h)
+        x = physics.step(k * h, h, x, u, d)
+    assert fmu_rows == hand_rows
+    assert len({tuple(r) for r in fmu_rows}) > 10  # the inputs really moved the outputs
+
+
+@pytest.mark.parametrize("model, values, message", [
+    ("PIController", dict(theta_hat=0.0), "theta_hat = 0 is out of range: allowed (0, inf)"),
+    ("PIController", dict(patch_edges=3), "patch_edges = 3 is not a known value: allowed one of 1, 2"),
+    ("PIController", dict(Ts=0.0), "Ts = 0 is out of range: allowed (0, inf)"),
+    ("SlidingModeController", dict(theta_hat=-1.0), "theta_hat = -1 is out of range: allowed (0, inf)"),
+    ("SlidingModeController", dict(patch_edges=0), "patch_edges = 0 is not a known value"),
+    ("RuleBasedABS", dict(Ts=-1.0), "Ts = -1 is out of range"),
+    ("BangBangABS", dict(R=0.0), "R = 0 is out of range"),
+])
+def test_the_physics_object_refuses_what_the_fmu_refuses(model, values, message):
+    """Every check is in from_values, so the reference engine (which builds the same object from a
+    scenario's values without any FMU taking them) refuses them too."""
+    from abs_physics.errors import ParameterError
+    from abs_physics.registry import MODELS
+
+    with pytest.raises(ParameterError) as caught:
+        MODELS[model].from_values(_defaults(model, **values))
+    assert message in str(caught.value)
+
+
+def test_the_reference_engine_refuses_a_bad_controller_parameter(built_fmus):
+    from abs_cosim.reference import Reference
+    from abs_cosim.loading import load
+    from abs_cosim.system import build_system
+    from abs_physics.errors import ParameterError
+
+    system = build_system(load("thesis-pi"))
+    try:
+        with pytest.raises(ParameterError, match=r"theta_hat = 0 is out of range: allowed \(0, inf\)"):
+            Reference(system).run({"abs": {"theta_hat": 0.0}})
+    finally:
+        system.close()

@@ -14,7 +14,7 @@ import numpy as np
 
 from abs_physics import actuator as act
 from abs_physics import bang_bang as bb
-from abs_physics import lugre_distributed, lugre_lumped, lugre_steady, magic_formula, road, slip, slip_table
+from abs_physics import lugre_distributed, lugre_steady, magic_formula, road, slip, slip_table
 from abs_physics import pi_controller as pi
 from abs_physics import quarter_car as car
 from abs_physics import rule_based as rb
@@ -202,28 +202,6 @@ class MagicFormulaBlock(_TireBlock):
         return magic_formula.mu(slip.iso_slip(u["v"], u["omega"], self.R, self.v_eps), u["Fz"], u["theta"], self.c)
 
 
-class LuGreLumpedBlock(_TireBlock):
-    n = 1
-
-    def __init__(self, name, values):
-        super().__init__(name, values)
-        self.p = lugre_params(values).validated()
-        self.steady_start = bool(values["start_in_steady_state"])
-
-    def initial(self, t0, u):
-        v_r = slip.start_relative_velocity(u["v"], u["omega"], self.R)  # a rolling start: undeflected
-        return np.array([float(lugre_lumped.steady_z(v_r, u["theta"], self.p)) if self.steady_start else 0.0])
-
-    def mu(self, x, u):
-        return lugre_lumped.mu(x[0], self.v_r(u), u["theta"], self.p)
-
-    def mean_z(self, x):
-        return float(x[0])
-
-    def rates(self, t, x, u):
-        return np.array([lugre_lumped.z_rate(x[0], self.v_r(u), u["theta"], self.p)])
-
-
 class LuGreDistributedBlock(_TireBlock):
     def __init__(self, name, values):
         super().__init__(name, values)
@@ -347,7 +325,6 @@ BLOCKS = {
     "QuarterCar": QuarterCarBlock,
     "LuGreSteadyTire": LuGreSteadyBlock,
     "MagicFormulaTire": MagicFormulaBlock,
-    "LuGreLumpedTire": LuGreLumpedBlock,
     "LuGreDistributedTire": LuGreDistributedBlock,
     "SlipTableTire": SlipTableBlock,
     "PIController": PIBlock,

@@ -8,13 +8,13 @@ from types import SimpleNamespace
 import numpy as np
 
 from abs_fmu.slave import Var
-from abs_fmu.tire import GEOMETRY_PARAMETERS, LUGRE_PARAMETERS, PATCH_EDGES, TireSlave, tire_ports
+from abs_fmu.tire import GEOMETRY_PARAMETERS, LUGRE_PARAMETERS, PATCH_EDGES, LegacyTireSlave, tire_ports
 from abs_physics import lugre_distributed as patch
 from abs_physics import slip
 from abs_physics.presets import DEFAULT_LUGRE_PRESET, LUGRE_PRESETS, lugre_params
 
 
-class LuGreDistributedTire(TireSlave):
+class LuGreDistributedTire(LegacyTireSlave):
     """Distributed LuGre tire: a bristle field on N patch cells, advanced exactly over each step."""
 
     description = "Distributed LuGre dynamic-friction tire on N patch cells (Gao, eq. 3.2.2-3.4.3)"

@@ -5,13 +5,13 @@ Thin adapter: ports and parameters here, equations in ``abs_physics.lugre_steady
 
 from types import SimpleNamespace
 
-from abs_fmu.tire import GEOMETRY_PARAMETERS, LUGRE_PARAMETERS, PATCH_EDGES, TireSlave, tire_ports
+from abs_fmu.tire import GEOMETRY_PARAMETERS, LUGRE_PARAMETERS, PATCH_EDGES, LegacyTireSlave, tire_ports
 from abs_physics import lugre_steady
 from abs_physics.errors import require_choice
 from abs_physics.presets import DEFAULT_LUGRE_PRESET, LUGRE_PRESETS, lugre_params
 
 
-class LuGreSteadyTire(TireSlave):
+class LuGreSteadyTire(LegacyTireSlave):
     """Steady-state LuGre tire: mu(v_r, R omega, theta) of eq. 3.4.11; no internal state."""
 
     description = "Steady-state LuGre tire, eq. 3.4.11 / Appendix C-D (Gao)"

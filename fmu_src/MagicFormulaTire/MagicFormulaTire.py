@@ -5,13 +5,13 @@ Thin adapter: ports and parameters here, equations in ``abs_physics.magic_formul
 
 from types import SimpleNamespace
 
-from abs_fmu.tire import GEOMETRY_PARAMETERS, MAGIC_FORMULA_PARAMETERS, TireSlave, tire_ports
+from abs_fmu.tire import GEOMETRY_PARAMETERS, MAGIC_FORMULA_PARAMETERS, LegacyTireSlave, tire_ports
 from abs_physics import magic_formula, slip
 from abs_physics.presets import (DEFAULT_MAGIC_FORMULA_PRESET, MAGIC_FORMULA_PRESETS,
                                  magic_formula_coefficients)
 
 
-class MagicFormulaTire(TireSlave):
+class MagicFormulaTire(LegacyTireSlave):
     """Magic Formula tire (Table B.2, Table B.5 F_x row), force scaled by 1/theta."""
 
     description = "Magic Formula brake-force tire, Appendix B (Bakker, Nyborg, Pacejka 1987)"

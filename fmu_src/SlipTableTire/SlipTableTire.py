@@ -6,11 +6,11 @@ Thin adapter: ports and parameters here, the table in ``abs_physics.slip_table``
 from types import SimpleNamespace
 
 from abs_fmu.slave import Var
-from abs_fmu.tire import GEOMETRY_PARAMETERS, TireSlave, tire_ports
+from abs_fmu.tire import GEOMETRY_PARAMETERS, LegacyTireSlave, tire_ports
 from abs_physics import slip, slip_table
 
 
-class SlipTableTire(TireSlave):
+class SlipTableTire(LegacyTireSlave):
     """mu(lambda) from a table, linear between rows, scaled by 1/theta."""
 
     description = "Tire from a braking-slip -> friction table (default: MathWorks sldemo_absbrake's curve)"

@@ -12,11 +12,12 @@ import dataclasses
 
 from pythonfmu import DefaultExperiment
 
-from abs_physics import slip
+from abs_physics import slip, tire
 from abs_physics.errors import require_range
 from abs_physics.presets import (DEFAULT_LUGRE_PRESET, DEFAULT_MAGIC_FORMULA_PRESET, LUGRE_PRESETS,
                                  MAGIC_FORMULA_PRESETS, QUARTER_CAR_LOAD, WHEEL_RADIUS)
 
+from .model_slave import ModelSlave
 from .slave import AbsSlave, Var
 
 #: Default inputs: a braking wheel at 20 m/s and 15 % slip under the quarter-car load,
@@ -53,9 +54,9 @@ def tire_ports(mu_depends=("v", "omega", "theta"), z_initial=()) -> tuple[Var, .
 
 
 GEOMETRY_PARAMETERS = (
-    Var("R", "parameter", start=WHEEL_RADIUS, unit="m",
+    Var("R", "parameter", start=tire.GEOMETRY_DEFAULTS["R"], unit="m",
         description="effective rolling radius (Table 4.1)"),
-    Var("v_eps", "parameter", start=0.1, unit="m/s",
+    Var("v_eps", "parameter", start=tire.GEOMETRY_DEFAULTS["v_eps"], unit="m/s",
         description="speed floor in the slip denominator, keeps kappa finite at standstill"),
 )
 
@@ -110,8 +111,18 @@ MAGIC_FORMULA_PARAMETERS = (
 )
 
 
-class TireSlave(AbsSlave):
-    """Shared outputs of every tire; subclasses implement ``mu_value``."""
+class TireSlave(ModelSlave):
+    """Every tire's adapter: its physics is an ``abs_physics.tire.Tire`` (PHYSICS), its ports ``tire_ports``."""
+
+    default_experiment = DefaultExperiment(start_time=0.0, stop_time=0.2, step_size=1e-3)
+    # at 20 m/s the wheel decelerates from its start slip (15 %) to 35 % braking slip in 0.2 s
+    EXAMPLE_INPUTS = {"omega": -60.0}
+    # the tires have always reported z = 0 (and mu of undeflected bristles) in initialisation mode
+    PRE_INIT_STATE = "zeros"
+
+
+class LegacyTireSlave(AbsSlave):
+    """The tires not moved onto their physics object yet; subclasses implement ``mu_value``."""
 
     default_experiment = DefaultExperiment(start_time=0.0, stop_time=0.2, step_size=1e-3)
     # at 20 m/s the wheel decelerates from its start slip (15 %) to 35 % braking slip in 0.2 s

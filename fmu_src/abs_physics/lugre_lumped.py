@@ -11,9 +11,14 @@ and exact for any h, although its rate reaches ~10^4 1/s.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
+from . import slip
 from .lugre import LuGreParams, bristle_decay_rate, relax_fraction, stribeck, viscous
+from .presets import DEFAULT_LUGRE_PRESET, LUGRE_PRESETS, lugre_params
+from .tire import Tire
 
 
 def z_rate(z, v_r, theta, p: LuGreParams):
@@ -49,3 +54,50 @@ def steady_mu(v_r, theta, p: LuGreParams):
     at an end of the interval.
     """
     return np.sign(v_r) * stribeck(v_r, p) / theta + viscous(v_r, theta, p)
+
+
+@dataclass(frozen=True)
+class LuGreLumpedTire(Tire):
+    """The lumped LuGre tire: one bristle state z, advanced exactly over each step (``z_step``)."""
+
+    MODEL = "LuGreLumpedTire"
+    CURVE_NAME = "lugre-lumped"
+    CURVE_TITLE = "LuGre lumped, steady state (eq. 3.1.6)"
+    PRESET_TABLE = LUGRE_PRESETS
+    PRESETS = {name: p.values for name, p in LUGRE_PRESETS.items()}
+    DEFAULT_PRESET = DEFAULT_LUGRE_PRESET
+    DEFAULTS = {"start_in_steady_state": True}
+    n = 1
+
+    lugre: LuGreParams
+    start_steady: bool
+
+    @classmethod
+    def from_values(cls, values, *, check: bool = True):
+        """check=False takes the LuGre parameters as given (a preset printed with an erratum, for its curve)."""
+        R, v_eps = cls.geometry(values)
+        lugre = lugre_params(values)
+        return cls(R, v_eps, lugre.validated() if check else lugre, bool(values["start_in_steady_state"]))
+
+    def initial(self, u):
+        """z at its steady state for the start inputs (a wheel rolling to round-off: undeflected), or 0."""
+        if not self.start_steady:
+            return [0.0]
+        v_r = slip.start_relative_velocity(u["v"], u["omega"], self.R)
+        return [float(steady_z(v_r, u["theta"], self.lugre))]
+
+    def mu(self, x, u):
+        return mu(x[0], self.v_r(u), u["theta"], self.lugre)
+
+    def mean_z(self, x):
+        return float(x[0])
+
+    def derivatives(self, t, x, u, d=None):
+        return [z_rate(x[0], self.v_r(u), u["theta"], self.lugre)]
+
+    def step(self, t, h, x, u, d=None):
+        return [float(z_step(x[0], self.v_r(u), h, u["theta"], self.lugre))]
+
+    def steady_braking_mu(self, slip_, v, theta, Fz):
+        """eq. 3.1.6 at v_r = -lambda v: no interior peak (erratum 13), see ``reference_curve``."""
+        return -steady_mu(-np.asarray(slip_) * v, theta, self.lugre)

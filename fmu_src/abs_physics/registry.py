@@ -9,12 +9,14 @@ scenario resolves, the mu-slip curves and the tests find the model here.
 from __future__ import annotations
 
 from .driver import Driver
+from .lugre_lumped import LuGreLumpedTire
 from .model import Model
 from .no_abs import NoABS
 
 MODELS: dict[str, type[Model]] = {m.MODEL: m for m in (
     Driver,
     NoABS,
+    LuGreLumpedTire,
 )}
 
 

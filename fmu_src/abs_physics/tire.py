@@ -1,0 +1,97 @@
+"""What every tire shares: the role's outputs from its friction law (DESIGN section 3).
+
+A tire's inputs are v (wheel-centre speed), omega (wheel speed), F_z (normal load) and
+theta (road factor); its outputs, in ISO 8855 signs (negative when braking):
+
+    F_x   = mu F_z                              the one place of the force law
+    kappa = (R omega - v) / max(|v|, v_eps)     ISO slip (``slip.iso_slip``); braking slip lambda = -kappa
+    z     = the mean bristle deflection (0 for a static tire)
+
+with the contact's relative velocity v_r = R omega - v (eq. 3.2.1) and the rim speed R|omega|
+(the speed at which the patch travels, section 3.3). A tire model supplies only its normalised
+force ``mu(x, u)`` (and ``mean_z`` if it has bristles), its steady braking curve
+``steady_braking_mu`` (the mu-slip curve of Fig. 4.10 / Table 4.3) and, where that curve has no
+interior peak, the curve whose peak is lambda* (``reference_curve``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import ClassVar
+
+from . import slip
+from .errors import require_choice, require_range
+from .model import Model
+from .presets import WHEEL_RADIUS, Preset
+
+#: the geometry every tire has, at the values a fresh FMU gives it (its adapter's start values)
+GEOMETRY_DEFAULTS = {"R": WHEEL_RADIUS, "v_eps": 0.1}
+
+
+@dataclass(frozen=True)
+class Tire(Model):
+    """Base of every tire: R and v_eps, checked once; F_x, mu, kappa and z from the model's ``mu``."""
+
+    ROLE = "tire"
+    #: the tire's name in ``abs-cosim mu-slip --tire`` and the title of its table; None: not offered there
+    CURVE_NAME: ClassVar[str | None] = None
+    CURVE_TITLE: ClassVar[str] = ""
+    #: the named parameter sets with their sources (``presets.Preset``); PRESETS holds their values
+    PRESET_TABLE: ClassVar[dict[str, Preset]] = {}
+    #: the tire's own parameters that no preset sets, at the values a fresh FMU gives them
+    DEFAULTS: ClassVar[dict] = {}
+
+    R: float
+    v_eps: float
+
+    @staticmethod
+    def geometry(values: dict) -> tuple[float, float]:
+        """(R, v_eps) from the parameter values, both > 0 (ParameterError naming the refused one)."""
+        return (require_range("R", values["R"], 0.0, None, lo_open=True),
+                require_range("v_eps", values["v_eps"], 0.0, None, lo_open=True))
+
+    @classmethod
+    def default_values(cls, preset: str | None = None) -> dict:
+        """Every parameter at the value a fresh FMU gives it, with ``preset`` (default: the default one)."""
+        values = dict(GEOMETRY_DEFAULTS)
+        if cls.PRESETS:
+            name = cls.DEFAULT_PRESET if preset is None else preset
+            values.update(cls.PRESETS[require_choice("preset", name, tuple(cls.PRESETS))])
+        values.update(cls.DEFAULTS)
+        return values
+
+    # ------------------------------------------------------------ kinematics
+    def v_r(self, u) -> float:
+        """The contact's relative velocity R omega - v [m/s] (eq. 3.2.1)."""
+        return float(slip.relative_velocity(u["v"], u["omega"], self.R))
+
+    def rim_speed(self, u) -> float:
+        """R |omega| [m/s]: the speed at which the contact patch travels."""
+        return abs(self.R * u["omega"])
+
+    def kappa(self, u) -> float:
+        """ISO slip (R omega - v) / max(|v|, v_eps)."""
+        return float(slip.iso_slip(u["v"], u["omega"], self.R, self.v_eps))
+
+    # ------------------------------------------------------- the friction law
+    def mu(self, x, u) -> float:
+        """Normalised force F_x / F_z (ISO sign) of state x and inputs u."""
+        raise NotImplementedError
+
+    def mean_z(self, x) -> float:
+        """Mean bristle deflection [m]; 0 for a static tire."""
+        return 0.0
+
+    def outputs(self, t, x, u, d=None):
+        mu = float(self.mu(x, u))
+        return {"Fx": mu * u["Fz"], "mu": mu, "kappa": self.kappa(u), "z": self.mean_z(x)}
+
+    # ------------------------------------------------------ the steady curve
+    def steady_braking_mu(self, slip_, v, theta, Fz):
+        """Steady adhesion mu(lambda, v) >= 0 of a braking wheel (thesis sign) at road factor theta and
+        load Fz, broadcasting the braking slip lambda against the speed v > 0 (Fig. 4.10, Table 4.3)."""
+        raise NotImplementedError
+
+    def reference_curve(self) -> "Tire":
+        """The tire whose steady curve's peak is lambda* for this one: its own, unless it has none."""
+        return self

@@ -1,0 +1,81 @@
+"""The tire physics objects (abs_physics.tire.Tire): the FMU is its object, the reference checks it too."""
+
+import pytest
+
+from abs_cosim.loading import load
+from abs_cosim.reference import Reference
+from abs_cosim.system import build_system
+from abs_cosim.values import typed
+from abs_physics.errors import ParameterError
+from abs_physics.registry import MODELS, by_role
+
+TIRES = by_role("tire")
+
+
+def default_tire(model, **changes):
+    cls = MODELS[model]
+    return cls.from_values({**cls.default_values(), **changes})
+
+
+def braking_inputs(k):
+    """A wheel decelerating into slip on a varying road and load (k = 0, 1, ...)."""
+    v = 25.0 - 0.05 * k
+    return {"v": v, "omega": (1.0 - 0.01 * k) * v / 0.326, "Fz": 4000.0 - 10.0 * k, "theta": 1.0 + 0.02 * k}
+
+
+@pytest.mark.parametrize("model", TIRES)
+def test_the_fmu_is_its_physics_object(instance, model):
+    """Every output of the FMU, in initialisation mode and after each step, is its object's, to the bit."""
+    tire, inst = default_tire(model), instance(model)
+    outputs = ("Fx", "mu", "kappa", "z")
+    inst.setup(0.0)
+    inst.enter_initialization()
+    u = braking_inputs(0)
+    inst.set(**u)
+    # before exitInitializationMode the tires report undeflected bristles (PRE_INIT_STATE = "zeros")
+    assert list(inst.get(*outputs)) == [tire.outputs(0.0, [0.0] * tire.n, u)[o] for o in outputs]
+    inst.exit_initialization()
+    x, t, h = tire.initial(u), 0.0, 2e-3
+    for k in range(1, 40):
+        assert list(inst.get(*outputs)) == [tire.outputs(t, x, u)[o] for o in outputs], k
+        inst.step(t, h)
+        x, t = tire.step(t, h, x, u), t + h
+        u = braking_inputs(k)
+        inst.set(**u)
+    if tire.n:  # the bristles really moved
+        assert tire.mean_z(x) != tire.mean_z(tire.initial(braking_inputs(0)))
+
+
+@pytest.mark.parametrize("model", TIRES)
+def test_the_adapter_starts_are_the_physics_defaults(fmus, model):
+    """A fresh FMU's parameters are ``default_values()`` of its physics (one place for each default)."""
+    defaults = MODELS[model].default_values()
+    starts = {v.name: typed(v) for v in fmus[model].variables.values() if v.causality == "parameter"}
+    starts.pop("preset", None)
+    assert starts == {name: defaults[name] for name in starts}
+
+
+@pytest.mark.parametrize("scenario, parameter, value, message", [
+    ("thesis-open-loop-ch5", "R", 0.0, "R = 0 is out of range: allowed (0, inf)"),
+    ("thesis-open-loop-ch5", "v_eps", -0.1, "v_eps = -0.1 is out of range: allowed (0, inf)"),
+    ("thesis-open-loop-ch5", "mu_c", 0.9, "mu_c = 0.9 is out of range: allowed (0, mu_s]"),
+])
+def test_the_reference_engine_checks_the_tire_parameters(built_fmus, scenario, parameter, value, message):
+    """The reference builds the same object as the FMU, so it refuses what the FMU refuses (plan 3.1 row B);
+    its tire blocks took R and v_eps as given."""
+    system = build_system(load(scenario))
+    try:
+        tire = next(c.name for c in system.components.values() if MODELS.get(c.model, None)
+                    and MODELS[c.model].ROLE == "tire")
+        with pytest.raises(ParameterError, match=message.replace("(", r"\(").replace(")", r"\)")):
+            Reference(system).run({tire: {parameter: value}})
+    finally:
+        system.close()
+
+
+def test_an_object_refuses_what_its_fmu_refuses():
+    with pytest.raises(ParameterError, match="R = -1 is out of range"):
+        default_tire("LuGreLumpedTire", R=-1.0)
+    with pytest.raises(ParameterError, match="sigma0 = 0 is out of range"):
+        default_tire("LuGreLumpedTire", sigma0=0.0)
+    assert default_tire("LuGreLumpedTire").n == 1

@@ -183,16 +183,6 @@ class _TireBlock(Block):
         return float(slip.relative_velocity(u["v"], u["omega"], self.R))
 
 
-class LuGreSteadyBlock(_TireBlock):
-    def __init__(self, name, values):
-        super().__init__(name, values)
-        self.p = lugre_params(values).validated()
-        self.edges = int(values["patch_edges"])
-
-    def mu(self, x, u):
-        return lugre_steady.steady_mu(self.v_r(u), abs(self.R * u["omega"]), u["theta"], self.p, self.edges)
-
-
 class MagicFormulaBlock(_TireBlock):
     def __init__(self, name, values):
         super().__init__(name, values)
@@ -323,7 +313,6 @@ BLOCKS = {
     "Road": RoadBlock,
     "BrakeActuator": ActuatorBlock,
     "QuarterCar": QuarterCarBlock,
-    "LuGreSteadyTire": LuGreSteadyBlock,
     "MagicFormulaTire": MagicFormulaBlock,
     "LuGreDistributedTire": LuGreDistributedBlock,
     "SlipTableTire": SlipTableBlock,

@@ -7,6 +7,7 @@ from abs_cosim.reference import Reference
 from abs_cosim.system import build_system
 from abs_cosim.values import typed
 from abs_physics.errors import ParameterError
+from abs_physics.peak import peak
 from abs_physics.registry import MODELS, by_role
 
 TIRES = by_role("tire")
@@ -58,6 +59,7 @@ def test_the_adapter_starts_are_the_physics_defaults(fmus, model):
 @pytest.mark.parametrize("scenario, parameter, value, message", [
     ("thesis-open-loop-ch5", "R", 0.0, "R = 0 is out of range: allowed (0, inf)"),
     ("thesis-open-loop-ch5", "v_eps", -0.1, "v_eps = -0.1 is out of range: allowed (0, inf)"),
+    ("thesis-open-loop", "R", -0.3, "R = -0.3 is out of range: allowed (0, inf)"),
     ("thesis-open-loop-ch5", "mu_c", 0.9, "mu_c = 0.9 is out of range: allowed (0, mu_s]"),
 ])
 def test_the_reference_engine_checks_the_tire_parameters(built_fmus, scenario, parameter, value, message):
@@ -79,3 +81,16 @@ def test_an_object_refuses_what_its_fmu_refuses():
     with pytest.raises(ParameterError, match="sigma0 = 0 is out of range"):
         default_tire("LuGreLumpedTire", sigma0=0.0)
     assert default_tire("LuGreLumpedTire").n == 1
+
+
+def test_the_lumped_tires_lambda_star_is_eq_3_4_11s_peak():
+    """Its own steady curve (eq. 3.1.6) has no interior peak (erratum 13): lambda* and mu_peak are those of
+    the steady LuGre tire with its parameters and both patch edges, Table 4.3 (1.0000 at 0.1533, 30 m/s)."""
+    lumped = default_tire("LuGreLumpedTire")
+    own_slip, own_mu = peak(lambda s, v: lumped.steady_braking_mu(s, v, 1.0, 4000.0), 30.0)
+    assert own_slip == 1.0  # the locked wheel's: the largest value sits at the end
+    reference = lumped.reference_curve()
+    assert type(reference).MODEL == "LuGreSteadyTire" and reference.edges == 2 and reference.lugre == lumped.lugre
+    slip, mu = peak(lambda s, v: reference.steady_braking_mu(s, v, 1.0, 4000.0), 30.0)
+    assert float(mu) == pytest.approx(1.0000, abs=5e-5)
+    assert float(slip) == pytest.approx(0.1533, abs=5e-4)  # the thesis's lambda is quantised by its omega scan

@@ -17,6 +17,7 @@ import numpy as np
 
 from . import slip
 from .lugre import LuGreParams, bristle_decay_rate, relax_fraction, stribeck, viscous
+from .lugre_steady import LuGreSteadyTire
 from .presets import DEFAULT_LUGRE_PRESET, LUGRE_PRESETS, lugre_params
 from .tire import Tire
 
@@ -101,3 +102,8 @@ class LuGreLumpedTire(Tire):
     def steady_braking_mu(self, slip_, v, theta, Fz):
         """eq. 3.1.6 at v_r = -lambda v: no interior peak (erratum 13), see ``reference_curve``."""
         return -steady_mu(-np.asarray(slip_) * v, theta, self.lugre)
+
+    def reference_curve(self):
+        """The steady state of eq. 3.4.11 with this tire's parameters: the thesis takes lambda_max from it
+        for the lumped model, whose own steady curve has no interior peak (erratum 13)."""
+        return LuGreSteadyTire(self.R, self.v_eps, self.lugre, edges=2)

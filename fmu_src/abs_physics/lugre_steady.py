@@ -25,11 +25,15 @@ inf/inf of a locked wheel (|eta| -> inf, phi -> 0, mu -> sgn(v_r) g~ + sigma2 v_
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
 
+from .errors import require_choice
 from .lugre import LuGreParams, stribeck, viscous
+from .presets import DEFAULT_LUGRE_PRESET, LUGRE_PRESETS, lugre_params
+from .tire import Tire
 
 
 def phi(x):
@@ -77,3 +81,32 @@ def peak_table(p: LuGreParams, edges: int, theta: float, slip_max: float = 1.0):
     from .peak import PeakTable
 
     return PeakTable(lambda s, v: braking_mu(s, v, theta, p, edges), slip_max)
+
+
+@dataclass(frozen=True)
+class LuGreSteadyTire(Tire):
+    """The steady-state LuGre tire: mu(v_r, R|omega|, theta) of eq. 3.4.11, no internal state."""
+
+    MODEL = "LuGreSteadyTire"
+    CURVE_NAME = "lugre-steady"
+    CURVE_TITLE = "LuGre steady state (eq. 3.4.11)"
+    PRESET_TABLE = LUGRE_PRESETS
+    PRESETS = {name: p.values for name, p in LUGRE_PRESETS.items()}
+    DEFAULT_PRESET = DEFAULT_LUGRE_PRESET
+
+    lugre: LuGreParams
+    edges: int = 2
+
+    @classmethod
+    def from_values(cls, values, *, check: bool = True):
+        """check=False takes the LuGre parameters as given (a preset printed with an erratum, for its curve)."""
+        R, v_eps = cls.geometry(values)
+        lugre = lugre_params(values)
+        return cls(R, v_eps, lugre.validated() if check else lugre,
+                   require_choice("patch_edges", values["patch_edges"], (1, 2)))
+
+    def mu(self, x, u):
+        return steady_mu(self.v_r(u), self.rim_speed(u), u["theta"], self.lugre, self.edges)
+
+    def steady_braking_mu(self, slip_, v, theta, Fz):
+        return braking_mu(slip_, v, theta, self.lugre, self.edges)

@@ -10,12 +10,14 @@ from __future__ import annotations
 
 from .driver import Driver
 from .lugre_lumped import LuGreLumpedTire
+from .lugre_steady import LuGreSteadyTire
 from .model import Model
 from .no_abs import NoABS
 
 MODELS: dict[str, type[Model]] = {m.MODEL: m for m in (
     Driver,
     NoABS,
+    LuGreSteadyTire,
     LuGreLumpedTire,
 )}
 

@@ -14,7 +14,7 @@ import numpy as np
 
 from abs_physics import actuator as act
 from abs_physics import bang_bang as bb
-from abs_physics import lugre_distributed, lugre_steady, magic_formula, road, slip, slip_table
+from abs_physics import lugre_steady, magic_formula, road, slip, slip_table
 from abs_physics import pi_controller as pi
 from abs_physics import quarter_car as car
 from abs_physics import rule_based as rb
@@ -192,31 +192,6 @@ class MagicFormulaBlock(_TireBlock):
         return magic_formula.mu(slip.iso_slip(u["v"], u["omega"], self.R, self.v_eps), u["Fz"], u["theta"], self.c)
 
 
-class LuGreDistributedBlock(_TireBlock):
-    def __init__(self, name, values):
-        super().__init__(name, values)
-        self.p = lugre_params(values).validated()
-        self.grid = lugre_distributed.patch_grid(values["n_cells"], self.p.L, values["patch_edges"],
-                                                 values["load_distribution"])
-        self.n = self.grid.cells
-        self.steady_start = bool(values["start_in_steady_state"])
-
-    def initial(self, t0, u):
-        if self.steady_start:
-            return lugre_distributed.steady_field(slip.start_relative_velocity(u["v"], u["omega"], self.R),
-                                                  abs(self.R * u["omega"]), u["theta"], self.p, self.grid)
-        return np.zeros(self.n)
-
-    def mu(self, x, u):
-        return lugre_distributed.mu(x, self.v_r(u), u["theta"], self.p, self.grid)
-
-    def mean_z(self, x):
-        return lugre_distributed.mean_deflection(x, self.grid)
-
-    def rates(self, t, x, u):
-        return lugre_distributed.field_rate(x, self.v_r(u), abs(self.R * u["omega"]), u["theta"], self.p, self.grid)
-
-
 class SlipTableBlock(_TireBlock):
     def __init__(self, name, values):
         super().__init__(name, values)
@@ -314,7 +289,6 @@ BLOCKS = {
     "BrakeActuator": ActuatorBlock,
     "QuarterCar": QuarterCarBlock,
     "MagicFormulaTire": MagicFormulaBlock,
-    "LuGreDistributedTire": LuGreDistributedBlock,
     "SlipTableTire": SlipTableBlock,
     "PIController": PIBlock,
     "SlidingModeController": SMCBlock,

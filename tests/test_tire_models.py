@@ -60,6 +60,7 @@ def test_the_adapter_starts_are_the_physics_defaults(fmus, model):
     ("thesis-open-loop-ch5", "R", 0.0, "R = 0 is out of range: allowed (0, inf)"),
     ("thesis-open-loop-ch5", "v_eps", -0.1, "v_eps = -0.1 is out of range: allowed (0, inf)"),
     ("thesis-open-loop", "R", -0.3, "R = -0.3 is out of range: allowed (0, inf)"),
+    ("panic-dry", "load_distribution", 2, "load_distribution = 2 is not a known value"),
     ("thesis-open-loop-ch5", "mu_c", 0.9, "mu_c = 0.9 is out of range: allowed (0, mu_s]"),
 ])
 def test_the_reference_engine_checks_the_tire_parameters(built_fmus, scenario, parameter, value, message):
@@ -94,3 +95,18 @@ def test_the_lumped_tires_lambda_star_is_eq_3_4_11s_peak():
     slip, mu = peak(lambda s, v: reference.steady_braking_mu(s, v, 1.0, 4000.0), 30.0)
     assert float(mu) == pytest.approx(1.0000, abs=5e-5)
     assert float(slip) == pytest.approx(0.1533, abs=5e-4)  # the thesis's lambda is quantised by its omega scan
+
+
+def test_the_distributed_steady_curve_is_on_the_tires_own_grid(instance):
+    """The steady curve of a parabolic-load patch is the FMU's steady state with that load, not the uniform
+    patch's (mu_slip's curve built its grid without load_distribution: the FMU was right)."""
+    values = {**MODELS["LuGreDistributedTire"].default_values(), "load_distribution": 1, "n_cells": 40}
+    parabolic = MODELS["LuGreDistributedTire"].from_values(values)
+    uniform = MODELS["LuGreDistributedTire"].from_values({**values, "load_distribution": 0})
+    lam, v = 0.12, 20.0
+    inst = instance("LuGreDistributedTire")
+    inst.initialize(load_distribution=1, n_cells=40, v=v, omega=(1.0 - lam) * v / parabolic.R, theta=1.0)
+    steady = float(parabolic.steady_braking_mu(lam, v, 1.0, 4000.0))
+    assert -inst.get("mu") == pytest.approx(steady, rel=1e-12)
+    # 0.6525 against the uniform patch's 0.7798 at 12 % slip, 20 m/s
+    assert steady - float(uniform.steady_braking_mu(lam, v, 1.0, 4000.0)) == pytest.approx(-0.1273, abs=1e-4)

@@ -35,8 +35,12 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.special import gammaln
 
+from . import slip
 from .errors import ParameterError, require_choice, require_range
 from .lugre import LuGreParams, bristle_decay_rate, viscous
+from .lugre_steady import LuGreSteadyTire
+from .presets import DEFAULT_LUGRE_PRESET, LUGRE_PRESETS, lugre_params
+from .tire import Tire
 
 LOAD_DISTRIBUTIONS = {0: "uniform", 1: "parabolic"}
 
@@ -141,3 +145,67 @@ def mu(field, v_r, theta, p: LuGreParams, grid: PatchGrid) -> float:
     a = float(bristle_decay_rate(v_r, theta, p))
     zbar = mean_deflection(field, grid)
     return (p.sigma0 - p.sigma1 * a) * zbar + p.sigma1 * v_r + viscous(v_r, theta, p)
+
+
+@dataclass(frozen=True)
+class LuGreDistributedTire(Tire):
+    """The distributed LuGre tire: the bristle field on the patch cells, advanced exactly over each step."""
+
+    MODEL = "LuGreDistributedTire"
+    CURVE_NAME = "lugre-distributed"
+    CURVE_TITLE = "LuGre distributed, steady field"
+    PRESET_TABLE = LUGRE_PRESETS
+    PRESETS = {name: p.values for name, p in LUGRE_PRESETS.items()}
+    DEFAULT_PRESET = DEFAULT_LUGRE_PRESET
+    DEFAULTS = {"n_cells": 50, "load_distribution": 0, "start_in_steady_state": True}
+
+    lugre: LuGreParams
+    grid: PatchGrid
+    start_steady: bool
+
+    @property
+    def n(self) -> int:
+        """One state per stored cell."""
+        return self.grid.cells
+
+    @classmethod
+    def from_values(cls, values, *, check: bool = True):
+        """check=False takes the LuGre parameters as given (a preset printed with an erratum, for its curve)."""
+        R, v_eps = cls.geometry(values)
+        lugre = lugre_params(values)
+        lugre = lugre.validated() if check else lugre
+        grid = patch_grid(values["n_cells"], lugre.L, values["patch_edges"], values["load_distribution"])
+        return cls(R, v_eps, lugre, grid, bool(values["start_in_steady_state"]))
+
+    def initial(self, u):
+        """The steady field for the start inputs (a wheel rolling to round-off: undeflected), or 0."""
+        if not self.start_steady:
+            return np.zeros(self.grid.cells)
+        v_r = slip.start_relative_velocity(u["v"], u["omega"], self.R)
+        return steady_field(v_r, self.rim_speed(u), u["theta"], self.lugre, self.grid)
+
+    def mu(self, x, u):
+        return mu(x, self.v_r(u), u["theta"], self.lugre, self.grid)
+
+    def mean_z(self, x):
+        return mean_deflection(x, self.grid)
+
+    def derivatives(self, t, x, u, d=None):
+        return field_rate(x, self.v_r(u), self.rim_speed(u), u["theta"], self.lugre, self.grid)
+
+    def step(self, t, h, x, u, d=None):
+        return field_step(x, self.v_r(u), self.rim_speed(u), h, u["theta"], self.lugre, self.grid)
+
+    def steady_braking_mu(self, slip_, v, theta, Fz):
+        """mu of the steady field on this tire's own grid (cells, edges, load distribution)."""
+        def braking(slip_value, v_value):
+            v_r = -slip_value * v_value
+            field = steady_field(v_r, (1.0 - slip_value) * v_value, theta, self.lugre, self.grid)
+            return -mu(field, v_r, theta, self.lugre, self.grid)
+
+        return np.vectorize(braking, otypes=[float])(slip_, v)
+
+    def reference_curve(self):
+        """The steady state of eq. 3.4.11 with this tire's parameters and patch edges: the field's limit
+        for N -> infinity, whose peak the thesis takes as lambda*."""
+        return LuGreSteadyTire(self.R, self.v_eps, self.lugre, edges=self.grid.edges)

@@ -9,6 +9,7 @@ scenario resolves, the mu-slip curves and the tests find the model here.
 from __future__ import annotations
 
 from .driver import Driver
+from .lugre_distributed import LuGreDistributedTire
 from .lugre_lumped import LuGreLumpedTire
 from .lugre_steady import LuGreSteadyTire
 from .model import Model
@@ -18,6 +19,7 @@ MODELS: dict[str, type[Model]] = {m.MODEL: m for m in (
     Driver,
     NoABS,
     LuGreSteadyTire,
+    LuGreDistributedTire,
     LuGreLumpedTire,
 )}
 

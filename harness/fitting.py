@@ -13,15 +13,14 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from abs_physics import lugre_steady, magic_formula
-from abs_physics.presets import LUGRE_PRESETS, MAGIC_FORMULA_PRESETS, QUARTER_CAR_LOAD, lugre_params, \
-    magic_formula_coefficients
+from abs_physics.presets import LUGRE_PRESETS, MAGIC_FORMULA_PRESETS, QUARTER_CAR_LOAD, lugre_params
 
 FIT_SPEED = 20.0
 FIT_SLIPS = np.linspace(1e-3, 0.99, 500)
 
 
 def magic_formula_reference(slips=FIT_SLIPS, load=QUARTER_CAR_LOAD) -> np.ndarray:
-    coeffs = magic_formula_coefficients(MAGIC_FORMULA_PRESETS["table-b.5"].values)
+    coeffs = magic_formula.coefficients(MAGIC_FORMULA_PRESETS["table-b.5"].values)
     return magic_formula.braking_mu(slips, load, 1.0, coeffs)
 
 

@@ -14,11 +14,11 @@ from typing import Callable
 import numpy as np
 
 from abs_physics import lugre_distributed, lugre_lumped, lugre_steady, magic_formula, slip_table
+from abs_physics.magic_formula import coefficients as magic_formula_coefficients
 from abs_physics.errors import require_choice, require_range
 from abs_physics.peak import peak
 from abs_physics.presets import (DEFAULT_LUGRE_PRESET, DEFAULT_MAGIC_FORMULA_PRESET, LUGRE_PRESETS,
-                                 MAGIC_FORMULA_PRESETS, QUARTER_CAR_LOAD, lugre_params,
-                                 magic_formula_coefficients)
+                                 MAGIC_FORMULA_PRESETS, QUARTER_CAR_LOAD, lugre_params)
 
 #: The speeds of Table 4.3 [m/s].
 TABLE_4_3_SPEEDS = (30.0, 26.0, 22.0, 18.0, 14.0, 10.0)

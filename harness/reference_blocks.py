@@ -14,12 +14,12 @@ import numpy as np
 
 from abs_physics import actuator as act
 from abs_physics import bang_bang as bb
-from abs_physics import lugre_steady, magic_formula, road, slip, slip_table
+from abs_physics import lugre_steady, road, slip, slip_table
 from abs_physics import pi_controller as pi
 from abs_physics import quarter_car as car
 from abs_physics import rule_based as rb
 from abs_physics import sliding_mode as smc
-from abs_physics.presets import lugre_params, magic_formula_coefficients
+from abs_physics.presets import lugre_params
 
 
 class Event:
@@ -183,15 +183,6 @@ class _TireBlock(Block):
         return float(slip.relative_velocity(u["v"], u["omega"], self.R))
 
 
-class MagicFormulaBlock(_TireBlock):
-    def __init__(self, name, values):
-        super().__init__(name, values)
-        self.c = magic_formula_coefficients(values).validated()
-
-    def mu(self, x, u):
-        return magic_formula.mu(slip.iso_slip(u["v"], u["omega"], self.R, self.v_eps), u["Fz"], u["theta"], self.c)
-
-
 class SlipTableBlock(_TireBlock):
     def __init__(self, name, values):
         super().__init__(name, values)
@@ -288,7 +279,6 @@ BLOCKS = {
     "Road": RoadBlock,
     "BrakeActuator": ActuatorBlock,
     "QuarterCar": QuarterCarBlock,
-    "MagicFormulaTire": MagicFormulaBlock,
     "SlipTableTire": SlipTableBlock,
     "PIController": PIBlock,
     "SlidingModeController": SMCBlock,

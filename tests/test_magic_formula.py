@@ -8,9 +8,9 @@ from scipy.optimize import brentq
 
 from abs_physics import magic_formula as mf
 from abs_physics.peak import peak
-from abs_physics.presets import MAGIC_FORMULA_PRESETS, QUARTER_CAR_LOAD, magic_formula_coefficients
+from abs_physics.presets import MAGIC_FORMULA_PRESETS, QUARTER_CAR_LOAD
 
-C = magic_formula_coefficients(MAGIC_FORMULA_PRESETS["table-b.5"].values)
+C = mf.coefficients(MAGIC_FORMULA_PRESETS["table-b.5"].values)
 
 
 def hand_evaluation(Fz_newton):

@@ -14,7 +14,7 @@ from abs_cosim.loading import load
 from abs_cosim.scenario import from_dict
 from abs_cosim.system import build_system
 from abs_physics import magic_formula
-from abs_physics.presets import MAGIC_FORMULA_PRESETS, magic_formula_coefficients
+from abs_physics.presets import MAGIC_FORMULA_PRESETS
 
 HERE = Path(__file__).resolve().parent
 
@@ -71,7 +71,7 @@ def test_locked_wheel_stop_matches_the_closed_form(built_fmus):
     co-simulation's RK4 and its trapezoid interpolation of the stop are exact for it, the reference
     stops on the event itself."""
     cosim, ref, _ = run_both(locked_mf_scenario())
-    coeffs = magic_formula_coefficients(MAGIC_FORMULA_PRESETS["table-b.5"].values)
+    coeffs = magic_formula.coefficients(MAGIC_FORMULA_PRESETS["table-b.5"].values)
     mu = -float(magic_formula.mu(-1.0, 415.0 * 9.81, 1.0, coeffs))
     a = mu * 9.81
     t_stop = (20.0 - 0.5) / a

@@ -9,12 +9,12 @@ import pytest
 
 from abs_physics import lugre_distributed, lugre_lumped, lugre_steady, magic_formula, slip
 from abs_physics.presets import (LUGRE_PRESETS, MAGIC_FORMULA_PRESETS, QUARTER_CAR_LOAD, WHEEL_RADIUS,
-                                 lugre_params, magic_formula_coefficients)
+                                 lugre_params)
 
 from conftest import TIRE_MODELS
 
 P = lugre_params(LUGRE_PRESETS["table-4.2"].values)
-MF = magic_formula_coefficients(MAGIC_FORMULA_PRESETS["table-b.5"].values)
+MF = magic_formula.coefficients(MAGIC_FORMULA_PRESETS["table-b.5"].values)
 
 
 def physics_steady_mu(model, v, omega, Fz, theta, n_cells=50):

@@ -1,5 +1,6 @@
 """The tire physics objects (abs_physics.tire.Tire): the FMU is its object, the reference checks it too."""
 
+import numpy as np
 import pytest
 
 from abs_cosim.loading import load
@@ -8,6 +9,7 @@ from abs_cosim.system import build_system
 from abs_cosim.values import typed
 from abs_physics.errors import ParameterError
 from abs_physics.peak import peak
+from abs_physics.presets import QUARTER_CAR_LOAD
 from abs_physics.registry import MODELS, by_role
 
 TIRES = by_role("tire")
@@ -110,3 +112,13 @@ def test_the_distributed_steady_curve_is_on_the_tires_own_grid(instance):
     assert -inst.get("mu") == pytest.approx(steady, rel=1e-12)
     # 0.6525 against the uniform patch's 0.7798 at 12 % slip, 20 m/s
     assert steady - float(uniform.steady_braking_mu(lam, v, 1.0, 4000.0)) == pytest.approx(-0.1273, abs=1e-4)
+
+
+def test_the_magic_formula_curve_is_its_static_map_under_the_load():
+    """Appendix B at the quarter-car load: peak 1.0573 at 10.3 % slip (Fig. 3.4's), the same at every speed."""
+    mf = default_tire("MagicFormulaTire")
+    slip, mu = peak(lambda s, v: mf.steady_braking_mu(s, v, 1.0, QUARTER_CAR_LOAD), np.array([5.0, 20.0, 30.0]))
+    assert mu == pytest.approx([1.0573] * 3, abs=5e-5) and slip == pytest.approx([0.1030] * 3, abs=5e-5)
+    assert float(mf.steady_braking_mu(0.1, 20.0, 1.0, 2000.0)) != float(mf.steady_braking_mu(0.1, 20.0, 1.0, 4000.0))
+    with pytest.raises(ParameterError, match=r"Fz = 0 is out of range: allowed \(0, inf\)"):
+        mf.steady_braking_mu(0.1, 20.0, 1.0, 0.0)

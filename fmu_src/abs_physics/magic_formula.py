@@ -20,6 +20,8 @@ from dataclasses import dataclass, fields
 import numpy as np
 
 from .errors import require_range
+from .presets import DEFAULT_MAGIC_FORMULA_PRESET, MAGIC_FORMULA_PRESETS
+from .tire import Tire
 
 
 @dataclass(frozen=True)
@@ -44,6 +46,11 @@ class MagicFormulaCoefficients:
 
     def as_dict(self) -> dict[str, float]:
         return {f.name: getattr(self, f.name) for f in fields(self)}
+
+
+def coefficients(values: dict) -> MagicFormulaCoefficients:
+    """The coefficients from a dict holding (at least) their names, e.g. a preset's values."""
+    return MagicFormulaCoefficients(**{k: float(values[k]) for k in MagicFormulaCoefficients.__dataclass_fields__})
 
 
 def factors(Fz, c: MagicFormulaCoefficients):
@@ -72,3 +79,32 @@ def mu(kappa, Fz, theta, c: MagicFormulaCoefficients):
 def braking_mu(slip, Fz, theta, c: MagicFormulaCoefficients):
     """Adhesion coefficient mu(lambda) >= 0 at braking slip lambda (thesis sign)."""
     return -mu(-np.asarray(slip, dtype=float), Fz, theta, c)
+
+
+@dataclass(frozen=True)
+class MagicFormulaTire(Tire):
+    """The Magic Formula tire: mu of the ISO slip and the load, scaled by 1/theta; no internal state."""
+
+    MODEL = "MagicFormulaTire"
+    CURVE_NAME = "magic-formula"
+    CURVE_TITLE = "Magic Formula (Appendix B)"
+    PRESET_TABLE = MAGIC_FORMULA_PRESETS
+    PRESETS = {name: p.values for name, p in MAGIC_FORMULA_PRESETS.items()}
+    DEFAULT_PRESET = DEFAULT_MAGIC_FORMULA_PRESET
+
+    coefficients: MagicFormulaCoefficients
+
+    @classmethod
+    def from_values(cls, values, *, check: bool = True):
+        """check=False takes the coefficients as given (for a curve only)."""
+        R, v_eps = cls.geometry(values)
+        c = coefficients(values)
+        return cls(R, v_eps, c.validated() if check else c)
+
+    def mu(self, x, u):
+        return mu(self.kappa(u), u["Fz"], u["theta"], self.coefficients)
+
+    def steady_braking_mu(self, slip_, v, theta, Fz):
+        """The static map at braking slip lambda (the same at every speed) under the load Fz > 0."""
+        load = require_range("Fz", Fz, 0.0, None, lo_open=True)
+        return braking_mu(slip_ + 0.0 * np.asarray(v), load, theta, self.coefficients)

@@ -12,7 +12,6 @@ from dataclasses import dataclass, field
 
 from .errors import require_choice
 from .lugre import LuGreParams
-from .magic_formula import MagicFormulaCoefficients
 
 #: Wheel rolling radius R_w [m], Table 4.1 (also Table 5.1 and both listings).
 WHEEL_RADIUS = 0.326
@@ -73,7 +72,8 @@ LUGRE_PRESETS: dict[str, Preset] = {
 MAGIC_FORMULA_PRESETS: dict[str, Preset] = {
     "table-b.5": Preset(
         "table-b.5",
-        MagicFormulaCoefficients(-21.3, 1144.0, 49.6, 226.0, 0.069, -0.006, 0.056, 0.486).as_dict(),
+        {"a1": -21.3, "a2": 1144.0, "a3": 49.6, "a4": 226.0, "a5": 0.069, "a6": -0.006, "a7": 0.056, "a8": 0.486,
+         "C": 1.65},
         "Table B.5, F_x row, and C = 1.65 of Table B.2 (Bakker, Nyborg, Pacejka 1987)",
     )
 }
@@ -227,6 +227,3 @@ def lugre_params(values: dict) -> LuGreParams:
     numbers = {k: float(values[k]) for k in LuGreParams.__dataclass_fields__ if k != "theta_scales_sigma2"}
     return LuGreParams(**numbers, theta_scales_sigma2=bool(values.get("theta_scales_sigma2", False)))
 
-
-def magic_formula_coefficients(values: dict) -> MagicFormulaCoefficients:
-    return MagicFormulaCoefficients(**{k: float(values[k]) for k in MagicFormulaCoefficients.__dataclass_fields__})

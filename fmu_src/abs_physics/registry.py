@@ -12,6 +12,7 @@ from .driver import Driver
 from .lugre_distributed import LuGreDistributedTire
 from .lugre_lumped import LuGreLumpedTire
 from .lugre_steady import LuGreSteadyTire
+from .magic_formula import MagicFormulaTire
 from .model import Model
 from .no_abs import NoABS
 
@@ -21,6 +22,7 @@ MODELS: dict[str, type[Model]] = {m.MODEL: m for m in (
     LuGreSteadyTire,
     LuGreDistributedTire,
     LuGreLumpedTire,
+    MagicFormulaTire,
 )}
 
 

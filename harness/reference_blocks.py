@@ -14,7 +14,7 @@ import numpy as np
 
 from abs_physics import actuator as act
 from abs_physics import bang_bang as bb
-from abs_physics import lugre_steady, road, slip, slip_table
+from abs_physics import lugre_steady, road
 from abs_physics import pi_controller as pi
 from abs_physics import quarter_car as car
 from abs_physics import rule_based as rb
@@ -162,36 +162,6 @@ class QuarterCarBlock(Block):
                 Event(f"{self.name} unlocks", unlock, 1, on_unlock)]
 
 
-class _TireBlock(Block):
-    def __init__(self, name, values):
-        super().__init__(name, values)
-        self.R = float(values["R"])
-        self.v_eps = float(values["v_eps"])
-
-    def mu(self, x, u) -> float:
-        raise NotImplementedError
-
-    def outputs(self, t, x, u):
-        mu = float(self.mu(x, u))
-        return {"Fx": mu * u["Fz"], "mu": mu, "kappa": float(slip.iso_slip(u["v"], u["omega"], self.R, self.v_eps)),
-                "z": self.mean_z(x)}
-
-    def mean_z(self, x) -> float:
-        return 0.0
-
-    def v_r(self, u):
-        return float(slip.relative_velocity(u["v"], u["omega"], self.R))
-
-
-class SlipTableBlock(_TireBlock):
-    def __init__(self, name, values):
-        super().__init__(name, values)
-        self.table = slip_table.slip_table(values["table"])
-
-    def mu(self, x, u):
-        return slip_table.mu(slip.iso_slip(u["v"], u["omega"], self.R, self.v_eps), u["theta"], self.table)
-
-
 class _SampledBlock(Block):
     """A controller: discrete state updated at t0 + k Ts, outputs held in between."""
 
@@ -279,7 +249,6 @@ BLOCKS = {
     "Road": RoadBlock,
     "BrakeActuator": ActuatorBlock,
     "QuarterCar": QuarterCarBlock,
-    "SlipTableTire": SlipTableBlock,
     "PIController": PIBlock,
     "SlidingModeController": SMCBlock,
     "RuleBasedABS": RuleBlock,

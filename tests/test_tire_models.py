@@ -1,5 +1,7 @@
 """The tire physics objects (abs_physics.tire.Tire): the FMU is its object, the reference checks it too."""
 
+import re
+
 import numpy as np
 import pytest
 
@@ -63,6 +65,7 @@ def test_the_adapter_starts_are_the_physics_defaults(fmus, model):
     ("thesis-open-loop-ch5", "v_eps", -0.1, "v_eps = -0.1 is out of range: allowed (0, inf)"),
     ("thesis-open-loop", "R", -0.3, "R = -0.3 is out of range: allowed (0, inf)"),
     ("panic-dry", "load_distribution", 2, "load_distribution = 2 is not a known value"),
+    ("simulink-absbrake", "table", "0 0; 0.5 -1", "table mu = -1 is out of range: allowed [0, inf)"),
     ("thesis-open-loop-ch5", "mu_c", 0.9, "mu_c = 0.9 is out of range: allowed (0, mu_s]"),
 ])
 def test_the_reference_engine_checks_the_tire_parameters(built_fmus, scenario, parameter, value, message):
@@ -72,7 +75,7 @@ def test_the_reference_engine_checks_the_tire_parameters(built_fmus, scenario, p
     try:
         tire = next(c.name for c in system.components.values() if MODELS.get(c.model, None)
                     and MODELS[c.model].ROLE == "tire")
-        with pytest.raises(ParameterError, match=message.replace("(", r"\(").replace(")", r"\)")):
+        with pytest.raises(ParameterError, match=re.escape(message)):
             Reference(system).run({tire: {parameter: value}})
     finally:
         system.close()

@@ -1,9 +1,10 @@
-"""The tire role: every tire FMU has these ports (DESIGN section 3) and this behaviour.
+"""The tire role's ports: every tire FMU has these (DESIGN section 3).
 
 Inputs v, omega, Fz, theta; outputs Fx (ISO sign: negative when braking), mu =
 Fx/Fz, kappa (ISO slip) and z (mean bristle deflection, 0 for static models).
-A model supplies its normalised force ``mu_value`` and, if it has one, its mean
-bristle deflection; the rest is shared here.
+What they compute is the tire's physics object (``abs_physics.tire.Tire``, its
+``PHYSICS``); here are the ports, the parameter tables the tires (and the
+controllers' own tire models) share, and the tires' default experiment.
 """
 
 from __future__ import annotations
@@ -12,13 +13,12 @@ import dataclasses
 
 from pythonfmu import DefaultExperiment
 
-from abs_physics import slip, tire
-from abs_physics.errors import require_range
+from abs_physics import tire
 from abs_physics.presets import (DEFAULT_LUGRE_PRESET, DEFAULT_MAGIC_FORMULA_PRESET, LUGRE_PRESETS,
                                  MAGIC_FORMULA_PRESETS, QUARTER_CAR_LOAD, WHEEL_RADIUS)
 
 from .model_slave import ModelSlave
-from .slave import AbsSlave, Var
+from .slave import Var
 
 #: Default inputs: a braking wheel at 20 m/s and 15 % slip under the quarter-car load,
 #: so that `fmpy simulate X.fmu` with no argument shows a braking-slip result.
@@ -119,36 +119,3 @@ class TireSlave(ModelSlave):
     EXAMPLE_INPUTS = {"omega": -60.0}
     # the tires have always reported z = 0 (and mu of undeflected bristles) in initialisation mode
     PRE_INIT_STATE = "zeros"
-
-
-class LegacyTireSlave(AbsSlave):
-    """The tires not moved onto their physics object yet; subclasses implement ``mu_value``."""
-
-    default_experiment = DefaultExperiment(start_time=0.0, stop_time=0.2, step_size=1e-3)
-    # at 20 m/s the wheel decelerates from its start slip (15 %) to 35 % braking slip in 0.2 s
-    EXAMPLE_INPUTS = {"omega": -60.0}
-
-    def build_geometry(self, values: dict) -> tuple[float, float]:
-        R = require_range("R", values["R"], 0.0, None, lo_open=True)
-        v_eps = require_range("v_eps", values["v_eps"], 0.0, None, lo_open=True)
-        return R, v_eps
-
-    def relative_velocity(self, model) -> float:
-        return float(slip.relative_velocity(self.v, self.omega, model.R))
-
-    def rim_speed(self, model) -> float:
-        return abs(model.R * self.omega)
-
-    def mu_value(self, model) -> float:
-        raise NotImplementedError
-
-    def mean_deflection(self, model) -> float:
-        return 0.0
-
-    def output_value(self, model, name: str):
-        if name == "kappa":
-            return float(slip.iso_slip(self.v, self.omega, model.R, model.v_eps))
-        if name == "z":
-            return self.mean_deflection(model)
-        mu = float(self.mu_value(model))
-        return mu if name == "mu" else mu * self.Fz

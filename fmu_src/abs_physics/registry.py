@@ -15,6 +15,7 @@ from .lugre_steady import LuGreSteadyTire
 from .magic_formula import MagicFormulaTire
 from .model import Model
 from .no_abs import NoABS
+from .slip_table import SlipTableTire
 
 MODELS: dict[str, type[Model]] = {m.MODEL: m for m in (
     Driver,
@@ -23,6 +24,7 @@ MODELS: dict[str, type[Model]] = {m.MODEL: m for m in (
     LuGreDistributedTire,
     LuGreLumpedTire,
     MagicFormulaTire,
+    SlipTableTire,
 )}
 
 

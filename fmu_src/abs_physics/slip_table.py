@@ -8,10 +8,13 @@ The default table is MathWorks' sldemo_absbrake curve (slip 0:0.05:1).
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from .errors import ParameterError, require_range
 from .tables import parse_table
+from .tire import Tire
 
 SIMULINK_TABLE = ("0 0; 0.05 0.4; 0.1 0.8; 0.15 0.97; 0.2 1.0; 0.25 0.98; 0.3 0.96; 0.35 0.94; 0.4 0.92; "
                   "0.45 0.9; 0.5 0.88; 0.55 0.855; 0.6 0.83; 0.65 0.81; 0.7 0.79; 0.75 0.77; 0.8 0.75; "
@@ -38,3 +41,26 @@ def mu(kappa, theta, table):
 def braking_mu(slip, theta, table):
     """mu(lambda) >= 0 at braking slip lambda (thesis sign)."""
     return -mu(-np.asarray(slip, dtype=float), theta, table)
+
+
+@dataclass(frozen=True)
+class SlipTableTire(Tire):
+    """mu of the ISO slip from a braking slip -> friction table, scaled by 1/theta; no internal state."""
+
+    MODEL = "SlipTableTire"
+    DEFAULTS = {"table": SIMULINK_TABLE}
+
+    table: tuple  # (slips, mus) as ``slip_table`` returns them
+
+    @classmethod
+    def from_values(cls, values, *, check: bool = True):
+        """The table is always checked (check is for the tires with presets printed with an erratum)."""
+        R, v_eps = cls.geometry(values)
+        return cls(R, v_eps, slip_table(values["table"]))
+
+    def mu(self, x, u):
+        return mu(self.kappa(u), u["theta"], self.table)
+
+    def steady_braking_mu(self, slip_, v, theta, Fz):
+        """The table at braking slip lambda, the same at every speed and load."""
+        return braking_mu(slip_ + 0.0 * np.asarray(v), theta, self.table)

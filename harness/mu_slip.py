@@ -3,7 +3,9 @@
 A tire's curve here is its steady braking adhesion mu(lambda, v) >= 0 in the
 thesis's sign: the static map itself for the steady-state LuGre and Magic
 Formula tires, and the steady state of the bristle dynamics for the lumped and
-distributed LuGre tires. All of it comes from ``abs_physics``.
+distributed LuGre tires. Each is its physics object's ``steady_braking_mu``
+(``abs_physics.tire.Tire``): the tires the command line offers, their curves and
+which curve gives lambda* all come from ``abs_physics.registry``.
 """
 
 from __future__ import annotations
@@ -13,12 +15,10 @@ from typing import Callable
 
 import numpy as np
 
-from abs_physics import lugre_distributed, lugre_lumped, lugre_steady, magic_formula, slip_table
-from abs_physics.magic_formula import coefficients as magic_formula_coefficients
 from abs_physics.errors import require_choice, require_range
 from abs_physics.peak import peak
-from abs_physics.presets import (DEFAULT_LUGRE_PRESET, DEFAULT_MAGIC_FORMULA_PRESET, LUGRE_PRESETS,
-                                 MAGIC_FORMULA_PRESETS, QUARTER_CAR_LOAD, lugre_params)
+from abs_physics.presets import DEFAULT_LUGRE_PRESET, LUGRE_PRESETS, QUARTER_CAR_LOAD  # noqa: F401 (cli reads the first two here)
+from abs_physics.registry import MODELS, by_role
 
 #: The speeds of Table 4.3 [m/s].
 TABLE_4_3_SPEEDS = (30.0, 26.0, 22.0, 18.0, 14.0, 10.0)
@@ -35,22 +35,15 @@ class Tire:
     name: str
     model: str        # FMU model identifier
     title: str
-    presets: dict
+    presets: dict     # preset name -> abs_physics.presets.Preset
     default_preset: str
 
 
+#: the registered tires with a command-line name (``CURVE_NAME``), in registration order
 TIRES = {
     t.name: t
-    for t in (
-        Tire("lugre-steady", "LuGreSteadyTire", "LuGre steady state (eq. 3.4.11)", LUGRE_PRESETS,
-             DEFAULT_LUGRE_PRESET),
-        Tire("lugre-distributed", "LuGreDistributedTire", "LuGre distributed, steady field",
-             LUGRE_PRESETS, DEFAULT_LUGRE_PRESET),
-        Tire("lugre-lumped", "LuGreLumpedTire", "LuGre lumped, steady state (eq. 3.1.6)", LUGRE_PRESETS,
-             DEFAULT_LUGRE_PRESET),
-        Tire("magic-formula", "MagicFormulaTire", "Magic Formula (Appendix B)", MAGIC_FORMULA_PRESETS,
-             DEFAULT_MAGIC_FORMULA_PRESET),
-    )
+    for t in (Tire(m.CURVE_NAME, m.MODEL, m.CURVE_TITLE, m.PRESET_TABLE, m.DEFAULT_PRESET)
+              for m in map(MODELS.get, by_role("tire")) if m.CURVE_NAME)
 }
 
 
@@ -74,7 +67,7 @@ def curve(tire_name: str, preset: str | None = None, theta: float = 1.0, *, cell
     """
     t = tire(tire_name)
     preset = t.default_preset if preset is None else preset
-    values = dict(t.presets[require_choice("preset", preset, tuple(t.presets))].values)
+    values = MODELS[t.model].default_values(require_choice("preset", preset, tuple(t.presets)))
     values.update(n_cells=cells, Fz=load)
     return curve_from_values(t.model, values, theta, check=check)
 
@@ -82,44 +75,31 @@ def curve(tire_name: str, preset: str | None = None, theta: float = 1.0, *, cell
 def curve_from_values(model: str, values: dict, theta: float = 1.0, *, check: bool = True) -> Curve:
     """mu(slip, v) >= 0 of a tire model (FMU model identifier) with these parameter values.
 
-    values: the model's parameters (as the FMU resolves them); ``Fz`` sets the Magic
-    Formula's load, ``n_cells`` the distributed patch.
+    values: the model's parameters (as the FMU resolves them); ``Fz`` sets the load (the
+    Magic Formula's shape depends on it), default the quarter-car load.
     """
     theta = require_range("theta", theta, 0.0, None, lo_open=True)
-    if model == "SlipTableTire":
-        table = slip_table.slip_table(values["table"])
-        return lambda slip, v: slip_table.braking_mu(slip + 0.0 * np.asarray(v), theta, table)
-    if model == "MagicFormulaTire":
-        coeffs = magic_formula_coefficients(values)
-        coeffs = coeffs.validated() if check else coeffs
-        load = require_range("load", values.get("Fz", QUARTER_CAR_LOAD), 0.0, None, lo_open=True)
-        return lambda slip, v: magic_formula.braking_mu(slip + 0.0 * np.asarray(v), load, theta, coeffs)
-    p = lugre_params(values)
-    p = p.validated() if check else p
-    edges = int(values.get("patch_edges", 2))
-    if model == "LuGreSteadyTire":
-        return lambda slip, v: lugre_steady.braking_mu(slip, v, theta, p, edges)
-    if model == "LuGreLumpedTire":
-        return lambda slip, v: -lugre_lumped.steady_mu(-np.asarray(slip) * v, theta, p)
-    if model != "LuGreDistributedTire":
-        raise ValueError(f"no mu-slip curve for model {model}")
-    grid = lugre_distributed.patch_grid(values.get("n_cells", 200), p.L, edges)
-
-    def distributed(slip_value, v_value):
-        field = lugre_distributed.steady_field(-slip_value * v_value, (1.0 - slip_value) * v_value, theta, p, grid)
-        return -lugre_distributed.mu(field, -slip_value * v_value, theta, p, grid)
-
-    vectorised = np.vectorize(distributed, otypes=[float])
-    return lambda slip, v: vectorised(slip, v)
+    return _steady_curve(_tire_model(model, values, check), theta, values.get("Fz", QUARTER_CAR_LOAD))
 
 
 def reference_curve(model: str, values: dict, theta: float = 1.0) -> Curve:
-    """The curve whose peak is lambda* for a tire: its own static map, or for the LuGre
-    tires the steady state of eq. 3.4.11 with their parameters (the lumped model has no
-    interior peak, erratum 13; the thesis takes lambda_max from this curve for it)."""
-    if model in ("LuGreLumpedTire", "LuGreDistributedTire"):
-        return curve_from_values("LuGreSteadyTire", {"patch_edges": 2, **values}, theta)
-    return curve_from_values(model, values, theta)
+    """The curve whose peak is lambda* for a tire (its physics' ``reference_curve``): its own
+    static map, or for the lumped and distributed LuGre tires the steady state of eq. 3.4.11
+    with their parameters (the lumped model has no interior peak, erratum 13; the thesis takes
+    lambda_max from this curve for it)."""
+    theta = require_range("theta", theta, 0.0, None, lo_open=True)
+    return _steady_curve(_tire_model(model, values).reference_curve(), theta, values.get("Fz", QUARTER_CAR_LOAD))
+
+
+def _tire_model(model: str, values: dict, check: bool = True):
+    cls = MODELS.get(model)
+    if cls is None or cls.ROLE != "tire":
+        raise ValueError(f"no mu-slip curve for model {model}")
+    return cls.from_values(values, check=check)
+
+
+def _steady_curve(tire_model, theta: float, load: float) -> Curve:
+    return lambda slip, v: tire_model.steady_braking_mu(slip, v, theta, load)
 
 
 def peak_table(tire_name: str, preset: str | None = None, theta: float = 1.0, speeds=TABLE_4_3_SPEEDS,

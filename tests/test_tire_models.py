@@ -5,6 +5,7 @@ import re
 import numpy as np
 import pytest
 
+from abs_cosim import mu_slip
 from abs_cosim.loading import load
 from abs_cosim.reference import Reference
 from abs_cosim.system import build_system
@@ -125,3 +126,41 @@ def test_the_magic_formula_curve_is_its_static_map_under_the_load():
     assert float(mf.steady_braking_mu(0.1, 20.0, 1.0, 2000.0)) != float(mf.steady_braking_mu(0.1, 20.0, 1.0, 4000.0))
     with pytest.raises(ParameterError, match=r"Fz = 0 is out of range: allowed \(0, inf\)"):
         mf.steady_braking_mu(0.1, 20.0, 1.0, 0.0)
+
+
+def test_mu_slip_offers_the_registered_tires_with_a_curve_name():
+    """mu_slip.TIRES comes from the registry (CURVE_NAME, CURVE_TITLE, PRESET_TABLE): the command line's
+    --tire choices and their order are today's; the slip-table tire has no presets and no name there."""
+    assert list(mu_slip.TIRES) == ["lugre-steady", "lugre-distributed", "lugre-lumped", "magic-formula"]
+    assert {t.model for t in mu_slip.TIRES.values()} == set(TIRES) - {"SlipTableTire"}
+    assert mu_slip.TIRES["lugre-lumped"].title == "LuGre lumped, steady state (eq. 3.1.6)"
+    assert mu_slip.TIRES["magic-formula"].default_preset == "table-b.5"
+
+
+def test_mu_slips_distributed_curve_uses_the_tires_load_distribution(instance):
+    """mu_slip.curve_from_values built the distributed patch without load_distribution (a uniform load
+    whatever the tire said); it is now the tire object's curve, so it is the FMU's steady state."""
+    values = {**MODELS["LuGreDistributedTire"].default_values(), "load_distribution": 1, "n_cells": 40}
+    lam, v = 0.12, 20.0
+    inst = instance("LuGreDistributedTire")
+    inst.initialize(load_distribution=1, n_cells=40, v=v, omega=(1.0 - lam) * v / values["R"], theta=1.0)
+    curve = mu_slip.curve_from_values("LuGreDistributedTire", values)
+    assert float(curve(lam, v)) == pytest.approx(-inst.get("mu"), rel=1e-12)
+    assert float(curve(lam, v)) == pytest.approx(0.6525, abs=1e-4)  # the uniform patch: 0.7798
+
+
+@pytest.mark.parametrize("model, expected", [
+    ("LuGreLumpedTire", "LuGreSteadyTire"), ("LuGreDistributedTire", "LuGreSteadyTire"),
+    ("LuGreSteadyTire", "LuGreSteadyTire"), ("MagicFormulaTire", "MagicFormulaTire"),
+    ("SlipTableTire", "SlipTableTire"),
+])
+def test_mu_slips_reference_curve_is_the_tires_reference_curve(model, expected):
+    """lambda* of a run (metrics) is the peak of the tire object's reference_curve()."""
+    values = {**MODELS[model].default_values(), "Fz": 3000.0}
+    tire = MODELS[model].from_values(values)
+    assert type(tire.reference_curve()).MODEL == expected
+    s, v = np.linspace(0.0, 1.0, 11)[None, :], np.array([[25.0], [3.0]])
+    assert np.array_equal(mu_slip.reference_curve(model, values, 0.8)(s, v),
+                          tire.reference_curve().steady_braking_mu(s, v, 0.8, 3000.0))
+    with pytest.raises(ValueError, match="no mu-slip curve for model QuarterCar"):
+        mu_slip.curve_from_values("QuarterCar", values)

@@ -199,8 +199,8 @@ class LuGreDistributedTire(Tire):
     def steady_braking_mu(self, slip_, v, theta, Fz):
         """mu of the steady field on this tire's own grid (cells, edges, load distribution)."""
         def braking(slip_value, v_value):
-            v_r = -slip_value * v_value
-            field = steady_field(v_r, (1.0 - slip_value) * v_value, theta, self.lugre, self.grid)
+            v_r, rim_speed = slip.braking_kinematics(slip_value, v_value)
+            field = steady_field(v_r, rim_speed, theta, self.lugre, self.grid)
             return -mu(field, v_r, theta, self.lugre, self.grid)
 
         return np.vectorize(braking, otypes=[float])(slip_, v)

@@ -101,7 +101,7 @@ class LuGreLumpedTire(Tire):
 
     def steady_braking_mu(self, slip_, v, theta, Fz):
         """eq. 3.1.6 at v_r = -lambda v: no interior peak (erratum 13), see ``reference_curve``."""
-        return -steady_mu(-np.asarray(slip_) * v, theta, self.lugre)
+        return -steady_mu(slip.braking_kinematics(np.asarray(slip_), v)[0], theta, self.lugre)
 
     def reference_curve(self):
         """The steady state of eq. 3.4.11 with this tire's parameters: the thesis takes lambda_max from it

@@ -33,6 +33,7 @@ import numpy as np
 from .errors import require_choice
 from .lugre import LuGreParams, stribeck, viscous
 from .presets import DEFAULT_LUGRE_PRESET, LUGRE_PRESETS, lugre_params
+from .slip import braking_kinematics
 from .tire import Tire
 
 
@@ -70,9 +71,8 @@ def braking_mu(slip, v, theta, p: LuGreParams, edges: int = 2):
     v    : vehicle speed [m/s] (> 0)
     This is the thesis's sign convention (Appendix C/D compute mu > 0 when braking).
     """
-    slip = np.asarray(slip, dtype=float)
-    v = np.asarray(v, dtype=float)
-    return -steady_mu(-slip * v, (1.0 - slip) * v, theta, p, edges)
+    v_r, rim_speed = braking_kinematics(np.asarray(slip, dtype=float), np.asarray(v, dtype=float))
+    return -steady_mu(v_r, rim_speed, theta, p, edges)
 
 
 @lru_cache(maxsize=32)

@@ -29,6 +29,14 @@ def start_relative_velocity(v, omega, R) -> float:
     return 0.0 if abs(v_r) <= ROLLING_TOLERANCE * max(abs(float(v)), abs(R * float(omega))) else v_r
 
 
+def braking_kinematics(slip, v):
+    """(v_r, rim speed) of a wheel braking at slip lambda and speed v: v_r = -lambda v, R|omega| = (1 - lambda) v.
+
+    The steady curves mu(lambda, v) evaluate the tire laws of v_r and the rim speed here (Table 4.3).
+    """
+    return -slip * v, (1.0 - slip) * v
+
+
 def iso_slip(v, omega, R, v_eps):
     """kappa = (R omega - v) / max(|v|, v_eps) [1].
 

@@ -16,14 +16,12 @@ from __future__ import annotations
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from abs_physics.model import Event, Model
 from abs_physics.registry import MODELS
 
 from . import loops
 from .master import SimulationError, recorded_columns
-from .reference_blocks import BLOCKS
 from .results import Result
-from .scenario import ScenarioError, parse_signal
+from .scenario import ScenarioError
 from .system import LoopGroup, System, step_count
 
 
@@ -31,32 +29,28 @@ class Reference:
     def __init__(self, system: System, record: list[str] | None = None, rtol: float = 1e-9, atol: float = 1e-12):
         self.system, self.rtol, self.atol = system, rtol, atol
         self.extra_record = list(record or [])
-        missing = [f"{c.name} ({c.model})" for c in system.components.values()
-                   if c.model not in MODELS and c.model not in BLOCKS]
+        missing = [f"{c.name} ({c.model})" for c in system.components.values() if c.model not in MODELS]
         if missing:
             raise ScenarioError("the reference engine has no physics for " + ", ".join(missing)
                                 + ": it knows only abs-cosim's own models")
 
     def _build(self, overrides: dict | None):
-        self.blocks, self.offsets, self.inputs, self.discrete = {}, {}, {}, {}
+        self.models, self.offsets, self.inputs, self.discrete = {}, {}, {}, {}
         offset = 0
         for name, comp in self.system.components.items():
             values = comp.effective_parameters((overrides or {}).get(name))
-            if comp.model in MODELS:
-                block = MODELS[comp.model].from_values(values)
-            else:
-                block = _Legacy(BLOCKS[comp.model](name, values), self.system.scenario.start_time)
-            self.blocks[name] = block
+            model = MODELS[comp.model].from_values(values)
+            self.models[name] = model
             self.discrete[name] = None
             self.inputs[name] = {v.name: values[v.name] for v in comp.fmu.variables.values()
                                  if v.causality == "input"}
-            self.offsets[name] = slice(offset, offset + block.n)
-            offset += block.n
+            self.offsets[name] = slice(offset, offset + model.n)
+            offset += model.n
         self.n = offset
 
     # --------------------------------------------------------------- signals
     def _evaluate(self, t: float, y: np.ndarray) -> dict:
-        """Set every block's inputs from the outputs they are connected to, in dependency order."""
+        """Set every model's inputs from the outputs they are connected to, in dependency order."""
         for item in self.system.propagation:
             if not isinstance(item, LoopGroup):
                 self._pass(item, t, y)
@@ -79,7 +73,7 @@ class Reference:
 
     def _output(self, node, t, y) -> float:
         comp, output = node
-        return self.blocks[comp].outputs(t, y[self.offsets[comp]], self.inputs[comp], self.discrete[comp])[output]
+        return self.models[comp].outputs(t, y[self.offsets[comp]], self.inputs[comp], self.discrete[comp])[output]
 
     def _set_from(self, node, value) -> None:
         for c in self.system.connections_from(*node):
@@ -89,10 +83,10 @@ class Reference:
         self._set_from(node, self._output(node, t, y))
 
     def _value(self, comp: str, var: str, t: float, y: np.ndarray) -> float:
-        block = self.blocks[comp]
+        model = self.models[comp]
         if var in self.inputs[comp]:
             return self.inputs[comp][var]
-        outputs = block.outputs(t, y[self.offsets[comp]], self.inputs[comp], self.discrete[comp])
+        outputs = model.outputs(t, y[self.offsets[comp]], self.inputs[comp], self.discrete[comp])
         if var not in outputs:
             raise ScenarioError(f"reference: {comp}.{var} is not an input or output the reference computes")
         return outputs[var]
@@ -100,9 +94,9 @@ class Reference:
     def _rhs(self, t, y):
         self._evaluate(t, y)
         dy = np.empty(self.n)
-        for name, block in self.blocks.items():
-            if block.n:
-                dy[self.offsets[name]] = block.derivatives(t, y[self.offsets[name]], self.inputs[name],
+        for name, model in self.models.items():
+            if model.n:
+                dy[self.offsets[name]] = model.derivatives(t, y[self.offsets[name]], self.inputs[name],
                                                            self.discrete[name])
         return dy
 
@@ -117,9 +111,9 @@ class Reference:
         # initial states that depend on inputs (steady starts) may change the inputs: settle them
         for _ in range(4):
             self._evaluate(t0, y)
-            for name, block in self.blocks.items():
-                y[self.offsets[name]] = block.initial(self.inputs[name])
-                self.discrete[name] = block.initial_discrete(self.inputs[name])
+            for name, model in self.models.items():
+                y[self.offsets[name]] = model.initial(self.inputs[name])
+                self.discrete[name] = model.initial_discrete(self.inputs[name])
         events = self._events()
         stops = self._stop_event()
         rows, times = [], []
@@ -178,7 +172,7 @@ class Reference:
         return [self._value(c, v, t, y) for c, v in columns]
 
     def _events(self):
-        return [(name, e) for name, block in self.blocks.items() for e in block.events()]
+        return [(name, e) for name, model in self.models.items() for e in model.events()]
 
     def _event_fn(self, entry):
         name, event = entry
@@ -205,44 +199,17 @@ class Reference:
 
     def _boundaries(self, t0, t_end):
         points = {t_end}
-        for block in self.blocks.values():
-            points.update(b for b in block.breakpoints() if t0 < b < t_end)
-            if block.sample_period:
-                k = np.arange(1, int(np.floor((t_end - t0) / block.sample_period + 1e-9)) + 1)
-                points.update(t0 + k * block.sample_period)
+        for model in self.models.values():
+            points.update(b for b in model.breakpoints() if t0 < b < t_end)
+            if model.sample_period:
+                k = np.arange(1, int(np.floor((t_end - t0) / model.sample_period + 1e-9)) + 1)
+                points.update(t0 + k * model.sample_period)
         return sorted(points)
 
     def _sample(self, t, y):
-        for name, block in self.blocks.items():
-            if block.sample_period and abs(((t - self.system.scenario.start_time) / block.sample_period)
-                                           - round((t - self.system.scenario.start_time) / block.sample_period)) < 1e-9:
+        for name, model in self.models.items():
+            if model.sample_period and abs(((t - self.system.scenario.start_time) / model.sample_period)
+                                           - round((t - self.system.scenario.start_time) / model.sample_period)) < 1e-9:
                 self._evaluate(t, y)
-                self.discrete[name] = block.sample(t, y[self.offsets[name]], self.inputs[name], self.discrete[name])
+                self.discrete[name] = model.sample(t, y[self.offsets[name]], self.inputs[name], self.discrete[name])
 
-
-class _Legacy(Model):
-    """A reference_blocks block seen as a model object, for the models not yet moved to abs_physics."""
-
-    def __init__(self, block, t0: float):
-        self.block, self.t0 = block, t0
-        self.n, self.sample_period = block.n, block.sample_period
-
-    def initial(self, u):
-        return self.block.initial(self.t0, u)
-
-    def outputs(self, t, x, u, d=None):
-        return self.block.outputs(t, x, u)
-
-    def derivatives(self, t, x, u, d=None):
-        return self.block.rates(t, x, u)
-
-    def sample(self, t, x, u, d):
-        self.block.sample(t, x, u)
-        return d
-
-    def events(self):
-        return [Event(e.name, lambda t, x, u, d, e=e: e.fn(t, x, u), e.direction,
-                      lambda t, x, u, d, e=e: (e.on(t, x, u), d)) for e in self.block.events()]
-
-    def breakpoints(self):
-        return self.block.breakpoints()

@@ -9,20 +9,10 @@ from abs_cosim.fmi import Fmu
 from abs_physics.registry import MODELS, by_role
 
 
-def _registered(models: tuple[str, ...], today: tuple[str, ...]) -> tuple[str, ...]:
-    """``models`` from the registry once every one of ``today``'s is registered there; until then
-    ``today`` (issue 10 registers the models family by family; drop the fallback when all are in)."""
-    return models if set(today) <= set(models) else today
-
-
-#: the tires whose steady state the tire tests compute from their physics (the slip table's is its table)
-TIRE_MODELS = tuple(m for m in _registered(by_role("tire"), (
-    "LuGreLumpedTire", "LuGreDistributedTire", "LuGreSteadyTire", "MagicFormulaTire", "SlipTableTire"))
-    if m != "SlipTableTire")
-CONTROLLER_MODELS = _registered(by_role("controller"), (
-    "PIController", "SlidingModeController", "RuleBasedABS", "BangBangABS", "NoABS"))
-ALL_MODELS = _registered(tuple(MODELS), TIRE_MODELS + (
-    "SlipTableTire", "QuarterCar", "BrakeActuator", "Road", "Driver") + CONTROLLER_MODELS)
+#: the tires with a steady braking curve of their physics (mu-slip's tires; the slip table's curve is its table)
+TIRE_MODELS = tuple(m for m in by_role("tire") if MODELS[m].CURVE_NAME)
+CONTROLLER_MODELS = by_role("controller")
+ALL_MODELS = tuple(MODELS)
 
 
 @pytest.fixture(scope="session")

@@ -253,13 +253,12 @@ def _defaults(model, **changes):
 
 @pytest.mark.parametrize("model", SAMPLED)
 def test_the_fmu_is_its_registered_physics_object(instance, model):
-    """The adapter's PHYSICS is the registered class (the reference's, whose controller blocks are gone),
+    """The adapter's PHYSICS is the registered class (the one the reference engine builds),
     and the FMU's outputs are that object's, driven by hand at its samples, to the last bit."""
-    from abs_cosim import reference_blocks
     from abs_cosim.build import load_slave_class
     from abs_physics.registry import MODELS
 
-    assert load_slave_class(model).PHYSICS is MODELS[model] and model not in reference_blocks.BLOCKS
+    assert load_slave_class(model).PHYSICS is MODELS[model]
     h = 2.0 ** -10  # s: step and sample instants exact in binary, so the by-hand run steps the same h
     settings = {"Ts": 2 * h, **({"modulating": True} if MODELS[model].HAS_MODULATING else {})}
     physics = MODELS[model].from_values(_defaults(model, **settings))

@@ -25,11 +25,16 @@ inf/inf of a locked wheel (|eta| -> inf, phi -> 0, mu -> sgn(v_r) g~ + sigma2 v_
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
 
+from .errors import require_choice
 from .lugre import LuGreParams, stribeck, viscous
+from .presets import DEFAULT_LUGRE_PRESET, LUGRE_PRESETS, lugre_params
+from .slip import braking_kinematics
+from .tire import Tire
 
 
 def phi(x):
@@ -66,9 +71,8 @@ def braking_mu(slip, v, theta, p: LuGreParams, edges: int = 2):
     v    : vehicle speed [m/s] (> 0)
     This is the thesis's sign convention (Appendix C/D compute mu > 0 when braking).
     """
-    slip = np.asarray(slip, dtype=float)
-    v = np.asarray(v, dtype=float)
-    return -steady_mu(-slip * v, (1.0 - slip) * v, theta, p, edges)
+    v_r, rim_speed = braking_kinematics(np.asarray(slip, dtype=float), np.asarray(v, dtype=float))
+    return -steady_mu(v_r, rim_speed, theta, p, edges)
 
 
 @lru_cache(maxsize=32)
@@ -77,3 +81,32 @@ def peak_table(p: LuGreParams, edges: int, theta: float, slip_max: float = 1.0):
     from .peak import PeakTable
 
     return PeakTable(lambda s, v: braking_mu(s, v, theta, p, edges), slip_max)
+
+
+@dataclass(frozen=True)
+class LuGreSteadyTire(Tire):
+    """The steady-state LuGre tire: mu(v_r, R|omega|, theta) of eq. 3.4.11, no internal state."""
+
+    MODEL = "LuGreSteadyTire"
+    CURVE_NAME = "lugre-steady"
+    CURVE_TITLE = "LuGre steady state (eq. 3.4.11)"
+    PRESET_TABLE = LUGRE_PRESETS
+    PRESETS = {name: p.values for name, p in LUGRE_PRESETS.items()}
+    DEFAULT_PRESET = DEFAULT_LUGRE_PRESET
+
+    lugre: LuGreParams
+    edges: int = 2
+
+    @classmethod
+    def from_values(cls, values, *, check: bool = True):
+        """check=False takes the LuGre parameters as given (a preset printed with an erratum, for its curve)."""
+        R, v_eps = cls.geometry(values)
+        lugre = lugre_params(values)
+        return cls(R, v_eps, lugre.validated() if check else lugre,
+                   require_choice("patch_edges", values["patch_edges"], (1, 2)))
+
+    def mu(self, x, u):
+        return steady_mu(self.v_r(u), self.rim_speed(u), u["theta"], self.lugre, self.edges)
+
+    def steady_braking_mu(self, slip_, v, theta, Fz):
+        return braking_mu(slip_, v, theta, self.lugre, self.edges)

@@ -11,6 +11,10 @@ from __future__ import annotations
 from .actuator import BrakeActuator
 from .bang_bang import BangBangABS
 from .driver import Driver
+from .lugre_distributed import LuGreDistributedTire
+from .lugre_lumped import LuGreLumpedTire
+from .lugre_steady import LuGreSteadyTire
+from .magic_formula import MagicFormulaTire
 from .model import Model
 from .no_abs import NoABS
 from .pi_controller import PIController
@@ -18,17 +22,23 @@ from .quarter_car import QuarterCar
 from .road import Road
 from .rule_based import RuleBasedABS
 from .sliding_mode import SlidingModeController
+from .slip_table import SlipTableTire
 
 MODELS: dict[str, type[Model]] = {m.MODEL: m for m in (
     Driver,
+    Road,
     BrakeActuator,
     QuarterCar,
+    LuGreSteadyTire,
+    LuGreDistributedTire,
+    LuGreLumpedTire,
+    MagicFormulaTire,
+    SlipTableTire,
     PIController,
     SlidingModeController,
     RuleBasedABS,
     BangBangABS,
     NoABS,
-    Road,
 )}
 
 

@@ -25,6 +25,7 @@ from pathlib import Path
 
 from abs_physics.errors import ParameterError
 from abs_physics.presets import apply_preset
+from abs_physics.registry import MODELS
 
 from .fmi import Fmu
 from .scenario import Connection, Scenario, ScenarioError, StopCondition, parse_signal
@@ -52,9 +53,9 @@ class Component:
         values = {v.name: typed(v) for v in self.fmu.variables.values() if v.causality in ("parameter", "input")}
         values.update(self.parameters)
         values.update(overrides or {})
-        slave = _slave_class(self.model)
-        if slave is not None and slave.PRESETS:
-            values = apply_preset(values, slave.PRESETS, slave.DEFAULT_PRESET)
+        physics = _physics(self.model)
+        if physics is not None and physics.PRESETS:
+            values = apply_preset(values, physics.PRESETS, physics.DEFAULT_PRESET)
         return values
 
     def output_dependencies(self) -> dict[str, tuple[str, ...] | None]:
@@ -123,14 +124,9 @@ class System:
                                        "connections": list(connections), "simulation": simulation}))
 
 
-def _slave_class(model: str):
-    """The slave class of one of our models (for its presets), or None for a foreign FMU."""
-    from .build import BuildError, discover_models, load_slave_class
-
-    try:
-        return load_slave_class(model) if model in discover_models() else None
-    except BuildError:
-        return None
+def _physics(model: str):
+    """The registered physics class of one of our models (its presets), or None for a foreign FMU."""
+    return MODELS.get(model)
 
 
 def resolve_fmu(ref: str, scenario: Scenario, dist: Path | None = None) -> Path:
@@ -382,17 +378,17 @@ def check_preset_overrides(comp: Component) -> None:
     Our FMUs apply a chosen preset to every parameter left at the default preset's value (so
     that hosts which set every start value keep the preset). A scenario that picks a preset
     and also sets a parameter to exactly that default value would see it replaced."""
-    slave = _slave_class(comp.model)
+    physics = _physics(comp.model)
     chosen = comp.parameters.get("preset")
-    if slave is None or not slave.PRESETS or chosen is None or chosen == slave.DEFAULT_PRESET:
+    if physics is None or not physics.PRESETS or chosen is None or chosen == physics.DEFAULT_PRESET:
         return
-    defaults, picked = slave.PRESETS[slave.DEFAULT_PRESET], slave.PRESETS.get(chosen, {})
+    defaults, picked = physics.PRESETS[physics.DEFAULT_PRESET], physics.PRESETS.get(chosen, {})
     for name, value in comp.parameters.items():
         if name in picked and value == defaults[name] and picked[name] != defaults[name]:
             raise ScenarioError(
                 f"component {comp.name}: {name} = {value!r} is the default preset's value, which the FMU "
                 f"reads as 'not set', so preset {chosen} would replace it by {picked[name]!r}; choose the "
-                f"preset {slave.DEFAULT_PRESET} or leave {name} out")
+                f"preset {physics.DEFAULT_PRESET} or leave {name} out")
 
 
 def _a(word: str) -> str:

@@ -14,8 +14,6 @@ from pathlib import Path
 
 import pages
 
-import numpy as np
-
 from abs_cosim.simulation import prepare, simulate
 from abs_cosim.system import build_system
 

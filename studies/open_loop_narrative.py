@@ -80,7 +80,7 @@ def main(argv=None) -> int:
     global DOC, FIG
     DOC, FIG = pages.target(argv, DOC, __doc__.splitlines()[0])
     header = "| | " + " | ".join(COLUMNS) + " |\n|---|" + "---|" * len(COLUMNS) + "\n"
-    lines = [f"| **thesis, section 4.3** | " + " | ".join(THESIS) + " |"]
+    lines = ["| **thesis, section 4.3** | " + " | ".join(THESIS) + " |"]
     curves = {}
     for label, name, car, tire, drv, step in VARIANTS:
         r = run(name, car, tire, drv, step)

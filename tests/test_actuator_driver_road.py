@@ -1,6 +1,5 @@
 """Brake actuator (exact lag, rate limits, valves, driver cap), driver profiles and road tables."""
 
-import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
@@ -9,7 +8,7 @@ from abs_physics import driver, lugre_steady, road
 from abs_physics.errors import ParameterError
 from abs_physics.peak import peak
 from abs_physics.presets import LUGRE_PRESETS, lugre_params
-from abs_physics.tables import evaluate, parse_table
+from abs_physics.tables import evaluate
 
 
 def actuator(**changes):

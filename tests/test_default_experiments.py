@@ -1,7 +1,6 @@
 """Each FMU's default experiment shows what the model is for, not a start-up artefact."""
 
 import fmpy
-import numpy as np
 import pytest
 
 from abs_physics.presets import WHEEL_RADIUS

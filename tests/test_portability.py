@@ -7,7 +7,6 @@ pythonfmu's own library fails in that host, and an FMU whose recorded environmen
 fails with a message that says what to do, not a crash.
 """
 
-import shutil
 import subprocess
 import zipfile
 from pathlib import Path
@@ -15,8 +14,7 @@ from pathlib import Path
 import numpy
 import pytest
 
-from abs_cosim.conformance.c_host import (SIDE_BY_SIDE, SYSTEM_PATH, compare_with_fmpy, host_executable,
-                                          recorded_environment, run_c_host)
+from abs_cosim.conformance.c_host import SYSTEM_PATH, compare_with_fmpy, host_executable, recorded_environment
 from abs_cosim.exercise import exercise_for
 
 from conftest import ALL_MODELS

@@ -23,11 +23,12 @@ import tomllib
 from pathlib import Path
 
 import abs_cosim
-from abs_cosim import fmi, metrics
-from abs_cosim.master import CoSimulation
-from abs_cosim.simulation import prepare
-from abs_cosim.scenario import from_dict
-from abs_cosim.system import build_system
+from abs_cosim.fmi import fmu as fmi
+from abs_cosim.measure import metrics
+from abs_cosim.engines.master import CoSimulation
+from abs_cosim.engines.simulation import prepare
+from abs_cosim.system.scenario import from_dict
+from abs_cosim.system.assembly import build_system
 
 from machine import measured, write_page
 

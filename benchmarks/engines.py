@@ -31,14 +31,15 @@ import time
 from collections import Counter
 from pathlib import Path
 
-from abs_cosim import fmi, metrics
-from abs_cosim.importers.fmpy_ssp import run_fmpy_ssp
-from abs_cosim.importers.libcosim import available as libcosim_available, run_libcosim
-from abs_cosim.master import CoSimulation
-from abs_cosim.reference import Reference
-from abs_cosim.simulation import prepare
-from abs_cosim.ssp_export import export_ssp
-from abs_cosim.system import build_system
+from abs_cosim.fmi import fmu as fmi
+from abs_cosim.measure import metrics
+from abs_cosim.engines.importers.fmpy_ssp import run_fmpy_ssp
+from abs_cosim.engines.importers.libcosim import available as libcosim_available, run_libcosim
+from abs_cosim.engines.master import CoSimulation
+from abs_cosim.engines.reference import Reference
+from abs_cosim.engines.simulation import prepare
+from abs_cosim.engines.ssp_export import export_ssp
+from abs_cosim.system.assembly import build_system
 
 from machine import measured, write_page
 

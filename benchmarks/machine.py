@@ -1,13 +1,13 @@
-"""What machine a benchmark ran on (abs_cosim.machine), and writing its results into a section of
-docs/benchmarks.md (a generated block, abs_cosim.pages)."""
+"""What machine a benchmark ran on (abs_cosim.apps.machine), and writing its results into a section of
+docs/benchmarks.md (a generated block, abs_cosim.apps.pages)."""
 
 from __future__ import annotations
 
 import time
 from pathlib import Path
 
-from abs_cosim.machine import describe
-from abs_cosim.pages import read_block, write_block
+from abs_cosim.apps.machine import describe
+from abs_cosim.apps.pages import read_block, write_block
 
 PAGE = "benchmarks.md"
 

@@ -16,12 +16,12 @@ import argparse
 import time
 from pathlib import Path
 
-from abs_cosim import metrics
-from abs_cosim.controllers import with_controller
-from abs_cosim.master import CoSimulation
-from abs_cosim.reference import Reference
-from abs_cosim.loading import load
-from abs_cosim.system import build_system
+from abs_cosim.measure import metrics
+from abs_cosim.analysis.controllers import with_controller
+from abs_cosim.engines.master import CoSimulation
+from abs_cosim.engines.reference import Reference
+from abs_cosim.system.loading import load
+from abs_cosim.system.assembly import build_system
 
 from machine import measured, write_page
 

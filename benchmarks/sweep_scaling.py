@@ -23,8 +23,8 @@ from pathlib import Path
 
 import numpy as np
 
-from abs_cosim.sweep import read_table, run_sweep
-from abs_cosim.sweep_grid import from_dict
+from abs_cosim.sweep.run import read_table, run_sweep
+from abs_cosim.sweep.grid import from_dict
 
 from machine import measured, write_page
 

@@ -1,11 +1,11 @@
 """abs-cosim: antilock-braking simulation from FMI 2.0 co-simulation FMUs.
 
-This package (source folder ``harness/``) holds the master side: the FMU build
-(``build``, ``model_description``), scenarios and systems (``scenario``,
-``system``), the co-simulation master (``master``) and the monolithic
-reference (``reference``), the one entry point ``simulate`` (``simulation``), metrics and plots,
-the command line (``cli``), and
-analyses built on the physics package ``abs_physics`` (``mu_slip``, ``fitting``).
+This package (source folder ``harness/``) holds the master side, in layers, each importing only
+from those below it (README, Layout; enforced by import-linter): ``fmi`` (FMUs and instances),
+``build`` (our FMUs from their sources), ``system`` (scenarios, SSP, the assembled System),
+``measure`` (metrics, mu-slip curves, plots), ``engines`` (the one ``simulate``, our master, the
+monolithic reference, other importers), ``analysis`` and ``conformance``, ``sweep``, and ``apps``
+(command line, demo, report). The physics is ``abs_physics``, one model object per model.
 
     from abs_cosim import System, simulate
     with System.load("thesis-open-loop") as system:
@@ -35,10 +35,10 @@ def _drop_fmu_resources_from_path() -> None:
 
 _drop_fmu_resources_from_path()
 
-from .master import CoSimulation, SimulationError  # noqa: E402
-from .reference import Reference  # noqa: E402
-from .results import Result  # noqa: E402
-from .simulation import ENGINES, simulate  # noqa: E402
-from .system import System  # noqa: E402
+from .engines.master import CoSimulation, SimulationError  # noqa: E402
+from .engines.reference import Reference  # noqa: E402
+from .system.results import Result  # noqa: E402
+from .engines.simulation import ENGINES, simulate  # noqa: E402
+from .system.assembly import System  # noqa: E402
 
 __all__ = ["CoSimulation", "ENGINES", "Reference", "Result", "SimulationError", "System", "simulate", "__version__"]

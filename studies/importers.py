@@ -14,8 +14,8 @@ from pathlib import Path
 
 import pages
 
-from abs_cosim.simulation import prepare, simulate
-from abs_cosim.system import build_system
+from abs_cosim.engines.simulation import prepare, simulate
+from abs_cosim.system.assembly import build_system
 
 ROOT = Path(__file__).resolve().parents[1]
 DOC = ROOT / "docs" / "importers.md"
@@ -158,7 +158,7 @@ The Jacobi engines' extra step of delay starts it earlier, the Gauss-Seidel engi
 Our SSP writes the SSP 1.0 elements with the prefixes libcosim needs (`ssd:`, `ssc:`, `ssv:`), leaves
 unconnected inputs out of the connectors (FMPy would feed them another connection's value), and adds
 libcosim's step annotation and our own run settings (stop condition, recorded signals), which other tools
-ignore. `abs_cosim.ssp.validate_ssp` checks an archive against FMPy's SSP 1.0 schemas, the inline
+ignore. `abs_cosim.system.ssp.validate_ssp` checks an archive against FMPy's SSP 1.0 schemas, the inline
 parameter sets against the parameter-values schema (FMPy's reader skips them), and every connector and
 parameter against its FMU.
 

@@ -16,12 +16,12 @@ import pages
 
 import numpy as np
 
-from abs_cosim import metrics, plots
-from abs_cosim.master import CoSimulation
-from abs_cosim.reference import Reference
-from abs_cosim.loading import load
-from abs_cosim.system import build_system
-from abs_cosim.pages import write_block
+from abs_cosim.measure import metrics, plots
+from abs_cosim.engines.master import CoSimulation
+from abs_cosim.engines.reference import Reference
+from abs_cosim.system.loading import load
+from abs_cosim.system.assembly import build_system
+from abs_cosim.apps.pages import write_block
 
 ROOT = Path(__file__).resolve().parents[1]
 DOC = ROOT / "docs" / "open-loop.md"

@@ -18,7 +18,7 @@ import pages
 import thesis_code
 
 from abs_cosim import simulate
-from abs_cosim.pages import replace_block
+from abs_cosim.apps.pages import replace_block
 
 ROOT = Path(__file__).resolve().parents[1]
 DOC = ROOT / "docs" / "reproduction.md"

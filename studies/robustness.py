@@ -19,12 +19,12 @@ import pages
 
 import numpy as np
 
-from abs_cosim import plots
-from abs_cosim.compare import compare
-from abs_cosim.controllers import CONTROLLERS, with_controller
+from abs_cosim.measure import plots
+from abs_cosim.analysis.compare import compare
+from abs_cosim.analysis.controllers import CONTROLLERS, with_controller
 from abs_cosim import simulate
-from abs_cosim.loading import load
-from abs_cosim.pages import write_block
+from abs_cosim.system.loading import load
+from abs_cosim.apps.pages import write_block
 
 ROOT = Path(__file__).resolve().parents[1]
 DOC = ROOT / "docs" / "robustness.md"
@@ -114,7 +114,7 @@ def main(argv=None) -> int:
     comparison = compare("dry-to-ice", ("scenario",) + CHOICES[:1] + CHOICES[2:])
     write_block(DOC, "dry-to-ice", comparison.table(markdown=True) + "\n")
     comparison_fig = FIG / "robustness-dry-to-ice.png"
-    from abs_cosim.compare import overlay_figures
+    from abs_cosim.analysis.compare import overlay_figures
     written = overlay_figures(comparison, FIG)
     written[0].replace(comparison_fig)
     print("actuator lag ...", file=sys.stderr)

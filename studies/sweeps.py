@@ -15,10 +15,10 @@ from pathlib import Path
 
 import pages
 
-from abs_cosim.controllers import CONTROLLERS
-from abs_cosim.sweep import read_table, run_sweep
-from abs_cosim.sweep_grid import load
-from abs_cosim.sweep_worker import OK
+from abs_cosim.analysis.controllers import CONTROLLERS
+from abs_cosim.sweep.run import read_table, run_sweep
+from abs_cosim.sweep.grid import load
+from abs_cosim.sweep.worker import OK
 
 ROOT = Path(__file__).resolve().parents[1]
 DOC = ROOT / "docs" / "sweeps.md"

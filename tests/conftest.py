@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from abs_cosim.build import DEFAULT_DEST, build_all
-from abs_cosim.fmi import Fmu
+from abs_cosim.build.builder import DEFAULT_DEST, build_all
+from abs_cosim.fmi.fmu import Fmu
 from abs_physics.registry import MODELS, by_role
 
 
@@ -50,7 +50,7 @@ def fake_report_repo(tmp_path, monkeypatch):
     """Factory for the report's tests: a repository of small generator scripts and docs pages under
     tmp_path/clone (``files`` maps relative paths to text or bytes), made the report's REPO_ROOT,
     with ``parts`` as its PARTS (and ``names`` as its NAMES, when given)."""
-    from abs_cosim import report
+    from abs_cosim.apps import report
 
     def make(files: dict, parts: tuple, names: tuple | None = None):
         root = tmp_path / "clone"

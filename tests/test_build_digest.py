@@ -6,9 +6,9 @@ from pathlib import Path
 
 import pytest
 
-from abs_cosim.build import environment_executable
+from abs_cosim.build.builder import environment_executable
 
-PROBE = ("from abs_cosim.build import python_environment, source_digest; "
+PROBE = ("from abs_cosim.build.builder import python_environment, source_digest; "
          "print(python_environment()['executable']); print(source_digest('NoABS'))")
 
 

@@ -7,7 +7,7 @@ import sys
 
 import pytest
 
-from abs_cosim.cli import main
+from abs_cosim.apps.cli import main
 
 
 def run_cli(capsys, *args):

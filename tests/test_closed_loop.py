@@ -4,9 +4,9 @@ and every ABS against no ABS on a dry panic stop."""
 import numpy as np
 import pytest
 
-from abs_cosim.compare import compare
-from abs_cosim.controllers import with_controller
-from abs_cosim.loading import load
+from abs_cosim.analysis.compare import compare
+from abs_cosim.analysis.controllers import with_controller
+from abs_cosim.system.loading import load
 
 from helpers import run
 

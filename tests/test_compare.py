@@ -4,10 +4,10 @@ import json
 
 import pytest
 
-from abs_cosim.cli import main
-from abs_cosim.controllers import with_controller
-from abs_cosim.loading import load
-from abs_cosim.system import build_system
+from abs_cosim.apps.cli import main
+from abs_cosim.analysis.controllers import with_controller
+from abs_cosim.system.loading import load
+from abs_cosim.system.assembly import build_system
 
 from helpers import run, simulink_example_in_its_own_units
 
@@ -51,7 +51,7 @@ def test_swapping_rewires_each_controller(built_fmus):
 def test_how_a_controller_is_wired_in_is_its_physics_class(built_fmus, monkeypatch):
     """R, modulating, the plant bindings and the switch-off come from the model's class attributes
     (abs_physics.controller.Controller), read through the registry: no model list in the harness."""
-    from abs_cosim.controllers import label
+    from abs_cosim.analysis.controllers import label
     from abs_physics.bang_bang import BangBangABS
     from abs_physics.sliding_mode import SlidingModeController
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from abs_cosim.fmi import FmuError
+from abs_cosim.fmi.fmu import FmuError
 from abs_physics import actuator as act
 from abs_physics import bang_bang as bb
 from abs_physics import modulation, slip
@@ -243,7 +243,7 @@ SAMPLED = ("PIController", "SlidingModeController", "RuleBasedABS", "BangBangABS
 
 def _defaults(model, **changes):
     """The effective parameter values of a fresh FMU of ``model`` (start values, its default preset)."""
-    from abs_cosim.build import load_slave_class
+    from abs_cosim.build.builder import load_slave_class
     from abs_physics.presets import apply_preset
 
     slave = load_slave_class(model)
@@ -255,7 +255,7 @@ def _defaults(model, **changes):
 def test_the_fmu_is_its_registered_physics_object(instance, model):
     """The adapter's PHYSICS is the registered class (the one the reference engine builds),
     and the FMU's outputs are that object's, driven by hand at its samples, to the last bit."""
-    from abs_cosim.build import load_slave_class
+    from abs_cosim.build.builder import load_slave_class
     from abs_physics.registry import MODELS
 
     assert load_slave_class(model).PHYSICS is MODELS[model]
@@ -302,9 +302,9 @@ def test_the_physics_object_refuses_what_the_fmu_refuses(model, values, message)
 
 
 def test_the_reference_engine_refuses_a_bad_controller_parameter(built_fmus):
-    from abs_cosim.reference import Reference
-    from abs_cosim.loading import load
-    from abs_cosim.system import build_system
+    from abs_cosim.engines.reference import Reference
+    from abs_cosim.system.loading import load
+    from abs_cosim.system.assembly import build_system
     from abs_physics.errors import ParameterError
 
     system = build_system(load("thesis-pi"))

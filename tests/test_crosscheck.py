@@ -13,7 +13,7 @@ import abs_cosim
 from abs_cosim.conformance import crosscheck
 from abs_cosim.conformance.crosscheck import (CrossCheckError, crosscheck_all, csv_text, fmu_folder, result_folder,
                                               validate_crosscheck_folder, write_crosscheck_folder)
-from abs_cosim.exercise import exercise_for
+from abs_cosim.build.exercise import exercise_for
 
 from conftest import ALL_MODELS
 

@@ -4,7 +4,8 @@ import shutil
 
 import pytest
 
-from abs_cosim import build, demo
+from abs_cosim.build import builder as build
+from abs_cosim.apps import demo
 
 #: FMUs that neither demo stop uses: the old demo left them unbuilt
 UNUSED_BY_THE_DEMO = ("LuGreLumpedTire", "MagicFormulaTire", "SlipTableTire")
@@ -36,7 +37,7 @@ def test_demo_builds_every_fmu_before_it_runs(built_fmus, tmp_path, monkeypatch)
 def test_a_repeated_controller_is_one_row_and_the_legend_covers_no_curve(built_fmus, tmp_path, monkeypatch):
     """panic-wet's own controller is the consistent PI: its row and "PI, consistent" drew one curve over
     the other. And the slip panel's legend sat on the slip curves."""
-    from abs_cosim import plots
+    from abs_cosim.measure import plots
 
     comparison = demo.comparing.compare("panic-wet", ["scenario", "pi", "none"])
     repeats = demo.drop_repeats(comparison)

@@ -1,10 +1,10 @@
-"""The per-model READMEs carry the current variable tables (regenerate: python -m abs_cosim.docs)."""
+"""The per-model READMEs carry the current variable tables (regenerate: python -m abs_cosim.apps.readme)."""
 
-from abs_cosim import docs
-from abs_cosim.build import FMU_SRC, discover_models
+from abs_cosim.apps import readme as docs
+from abs_cosim.build.builder import FMU_SRC, discover_models
 
 
 def test_model_readmes_are_current():
     for model in discover_models():
         text = (FMU_SRC / model / "README.md").read_text()
-        assert docs.render(model, text) == text, f"{model}/README.md is stale: run python -m abs_cosim.docs"
+        assert docs.render(model, text) == text, f"{model}/README.md is stale: run python -m abs_cosim.apps.readme"

@@ -11,7 +11,7 @@ import pytest
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
-from abs_cosim.build import build_model, read_build_info
+from abs_cosim.build.builder import build_model, read_build_info
 
 from conftest import ALL_MODELS, CONTROLLER_MODELS, TIRE_MODELS
 

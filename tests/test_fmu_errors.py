@@ -9,7 +9,7 @@ import math
 
 import pytest
 
-from abs_cosim.fmi import FmuError
+from abs_cosim.fmi.fmu import FmuError
 
 from conftest import TIRE_MODELS
 

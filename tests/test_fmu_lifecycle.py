@@ -16,7 +16,7 @@ INSTANCES = 40
 
 SCRIPT = textwrap.dedent("""
     import gc, sys
-    from abs_cosim.fmi import Fmu
+    from abs_cosim.fmi.fmu import Fmu
     with Fmu(sys.argv[1]) as fmu:
         first = None
         for i in range(int(sys.argv[2])):

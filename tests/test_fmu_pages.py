@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 from fmpy import read_model_description
 
-from abs_cosim.build import FMU_SRC, load_slave_class
-from abs_cosim.exercise import exercise_for
-from abs_cosim.docs import BEGIN, END
+from abs_cosim.build.builder import FMU_SRC, load_slave_class
+from abs_cosim.build.exercise import exercise_for
+from abs_cosim.apps.readme import BEGIN, END
 from abs_physics.presets import WHEEL_RADIUS
 from abs_physics.registry import MODELS
 

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from golden.make import DEMO, REFERENCE, cosim, demo_rows  # tests/golden/ is a plain folder, no test module
-from abs_cosim import scenario
+from abs_cosim.system import scenario
 from abs_cosim import simulate
 
 GOLDEN = json.loads((Path(__file__).parent / "golden" / "metrics.json").read_text())

@@ -12,11 +12,11 @@ from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
 from abs_cosim import System
-from abs_cosim.importers.container import export_container, run_container
-from abs_cosim.importers.fmpy_ssp import run_fmpy_ssp
-from abs_cosim.importers.libcosim import ImporterError, run_libcosim
-from abs_cosim.simulation import prepare, simulate
-from abs_cosim.system import build_system
+from abs_cosim.engines.importers.container import export_container, run_container
+from abs_cosim.engines.importers.fmpy_ssp import run_fmpy_ssp
+from abs_cosim.engines.importers.libcosim import ImporterError, run_libcosim
+from abs_cosim.engines.simulation import prepare, simulate
+from abs_cosim.system.assembly import build_system
 
 STOP = 4.5  # s: panic-dry stops at 3.6 s; the importers without a stop condition run to here
 

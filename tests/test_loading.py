@@ -8,13 +8,14 @@ import pytest
 
 from abs_physics.errors import ParameterError
 
-from abs_cosim import ssp_check, sweep_grid
-from abs_cosim.cli import main
-from abs_cosim.loading import load, shipped_or_file
-from abs_cosim.scenario import ScenarioError, available
-from abs_cosim.ssp import read_scenario
-from abs_cosim.ssp_export import export_ssp
-from abs_cosim.system import System
+from abs_cosim.system import ssp_check
+from abs_cosim.sweep import grid as sweep_grid
+from abs_cosim.apps.cli import main
+from abs_cosim.system.loading import load, shipped_or_file
+from abs_cosim.system.scenario import ScenarioError, available
+from abs_cosim.system.ssp import read_scenario
+from abs_cosim.engines.ssp_export import export_ssp
+from abs_cosim.system.assembly import System
 
 from helpers import with_ssd
 

@@ -4,7 +4,7 @@ import math
 
 import pytest
 
-from abs_cosim.loops import LoopError, _linear_solve, solve
+from abs_cosim.engines.loops import LoopError, _linear_solve, solve
 
 
 class Counted:

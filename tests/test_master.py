@@ -5,14 +5,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from abs_cosim import metrics
-from abs_cosim.build import build_model
-from abs_cosim.master import CoSimulation, SimulationError
-from abs_cosim.reference import Reference
-from abs_cosim.results import read_csv
-from abs_cosim.loading import load
-from abs_cosim.scenario import from_dict
-from abs_cosim.system import build_system
+from abs_cosim.measure import metrics
+from abs_cosim.build.builder import build_model
+from abs_cosim.engines.master import CoSimulation, SimulationError
+from abs_cosim.engines.reference import Reference
+from abs_cosim.system.results import read_csv
+from abs_cosim.system.loading import load
+from abs_cosim.system.scenario import from_dict
+from abs_cosim.system.assembly import build_system
 from abs_physics import magic_formula
 from abs_physics.errors import ParameterError
 from abs_physics.presets import MAGIC_FORMULA_PRESETS

@@ -1,9 +1,11 @@
 """One metric table: ``metrics.METRICS`` names every number ``metrics.compute`` gives, and the
 commands (run's list, compare's table, the sweep's columns) take their headings and digits from it."""
 
-from abs_cosim import metrics, simulate, sweep
-from abs_cosim.cli import format_metrics
-from abs_cosim.compare import COLUMNS, Comparison, Entry
+from abs_cosim.measure import metrics
+from abs_cosim import simulate
+from abs_cosim.sweep import run as sweep
+from abs_cosim.apps.cli import format_metrics
+from abs_cosim.analysis.compare import COLUMNS, Comparison, Entry
 
 
 def test_compute_gives_exactly_the_table_s_metrics(built_fmus):

@@ -1,4 +1,4 @@
-"""The generated blocks of a page (abs_cosim.pages): what every generator (the FMU READMEs, the studies,
+"""The generated blocks of a page (abs_cosim.apps.pages): what every generator (the FMU READMEs, the studies,
 the benchmarks) and the report read and rewrite between ``<!-- name:begin -->`` and ``<!-- name:end -->``."""
 
 from __future__ import annotations
@@ -7,8 +7,8 @@ import re
 
 import pytest
 
-from abs_cosim import docs
-from abs_cosim.pages import blocks, map_blocks, markers, read_block, replace_block, write_block
+from abs_cosim.apps import readme as docs
+from abs_cosim.apps.pages import blocks, map_blocks, markers, read_block, replace_block, write_block
 
 PAGE = ("# Title\n\nprose 1\n\n<!-- a:begin -->\nold a\n<!-- a:end -->\n\nprose 2\n"
         "<!-- b.c-d+e:begin -->\nold b\n<!-- b.c-d+e:end -->\ntail")

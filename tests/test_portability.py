@@ -15,7 +15,7 @@ import numpy
 import pytest
 
 from abs_cosim.conformance.c_host import SYSTEM_PATH, compare_with_fmpy, host_executable, recorded_environment
-from abs_cosim.exercise import exercise_for
+from abs_cosim.build.exercise import exercise_for
 
 from conftest import ALL_MODELS
 
@@ -54,7 +54,7 @@ def test_side_by_side_instances_differ(built_fmus):
 def test_recorded_environment_is_this_one(built_fmus):
     import sys
 
-    from abs_cosim.build import environment_executable
+    from abs_cosim.build.builder import environment_executable
 
     env = recorded_environment(built_fmus["QuarterCar"])
     assert env["executable"] == str(environment_executable())

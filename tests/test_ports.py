@@ -4,13 +4,14 @@ FMI calls: against a pass-through that sends every set and makes every get, bit 
 import numpy as np
 import pytest
 
-from abs_cosim import fmi, metrics
-from abs_cosim import master as master_module
-from abs_cosim.fmi import FmuError
-from abs_cosim.master import CoSimulation
-from abs_cosim.ports import InstanceIO
-from abs_cosim.simulation import prepare
-from abs_cosim.system import build_system
+from abs_cosim.fmi import fmu as fmi
+from abs_cosim.measure import metrics
+from abs_cosim.engines import master as master_module
+from abs_cosim.fmi.fmu import FmuError
+from abs_cosim.engines.master import CoSimulation
+from abs_cosim.fmi.ports import InstanceIO
+from abs_cosim.engines.simulation import prepare
+from abs_cosim.system.assembly import build_system
 
 
 class PassThroughIO(InstanceIO):

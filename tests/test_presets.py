@@ -2,7 +2,7 @@
 
 import pytest
 
-from abs_cosim import fitting
+from abs_cosim.measure import fitting
 from abs_physics.errors import ParameterError
 from abs_physics.lugre_steady import braking_mu
 from abs_physics.peak import peak

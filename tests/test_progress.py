@@ -2,7 +2,7 @@
 
 import io
 
-from abs_cosim.progress import PLAIN_INTERVAL, Progress
+from abs_cosim.apps.progress import PLAIN_INTERVAL, Progress
 
 
 class Clock:

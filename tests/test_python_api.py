@@ -5,8 +5,8 @@ import json
 import pytest
 
 from abs_cosim import System, simulate
-from abs_cosim.cli import main
-from abs_cosim.results import plain
+from abs_cosim.apps.cli import main
+from abs_cosim.system.results import plain
 
 
 def test_simulate_measures_the_run_as_the_run_command_does(built_fmus, tmp_path, capsys):

@@ -9,9 +9,9 @@ from pathlib import Path
 
 import pytest
 
-from abs_cosim import report
-from abs_cosim.build import REPO_ROOT
-from abs_cosim.cli import main
+from abs_cosim.apps import report
+from abs_cosim.build.builder import REPO_ROOT
+from abs_cosim.apps.cli import main
 
 GENERATOR = '''
 import argparse, sys

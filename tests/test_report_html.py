@@ -16,7 +16,7 @@ from urllib.parse import unquote
 
 import pytest
 
-from abs_cosim import report
+from abs_cosim.apps import report
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 # a developer without chromium skips; CI (CI=true), whose .ci/run installs it, must not skip silently

@@ -7,9 +7,9 @@ from pathlib import Path
 
 import pytest
 
-from abs_cosim.build import build_model
-from abs_cosim.cli import main
-from abs_cosim.results import read_csv
+from abs_cosim.build.builder import build_model
+from abs_cosim.apps.cli import main
+from abs_cosim.system.results import read_csv
 
 HERE = Path(__file__).resolve().parent
 METRIC_KEYS = {"stopping_distance_m", "stop_time_s", "peak_torque_Nm", "max_decel_g", "mean_decel_g",
@@ -93,7 +93,7 @@ def test_a_failing_compare_exits_1_with_one_line(built_fmus, tmp_path):
 
 def test_a_failing_demo_exits_1_with_one_line(built_fmus, tmp_path, monkeypatch, capsys):
     """demo opened a progress bar it never closed and let SimulationError through to a traceback."""
-    from abs_cosim import demo
+    from abs_cosim.apps import demo
 
     faulty = build_model("FaultyDriver", tmp_path / "dist", src=HERE / "fmus")
     scenario = tmp_path / "faulty.toml"

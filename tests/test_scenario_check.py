@@ -7,12 +7,12 @@ import textwrap
 
 import pytest
 
-from abs_cosim.cli import main
-from abs_cosim.controllers import with_controller
+from abs_cosim.apps.cli import main
+from abs_cosim.analysis.controllers import with_controller
 from abs_cosim import simulate
-from abs_cosim.loading import load
-from abs_cosim.scenario import ScenarioError
-from abs_cosim.system import build_system
+from abs_cosim.system.loading import load
+from abs_cosim.system.scenario import ScenarioError
+from abs_cosim.system.assembly import build_system
 
 
 def scenario_file(tmp_path, text, name="mine.toml"):
@@ -68,8 +68,8 @@ def test_open_inputs_must_be_open_inputs(built_fmus, tmp_path, open_inputs, mess
 
 
 def test_every_shipped_scenario_and_every_swap_feeds_or_declares_its_inputs(built_fmus):
-    from abs_cosim import scenario as scenarios
-    from abs_cosim.controllers import CONTROLLERS
+    from abs_cosim.system import scenario as scenarios
+    from abs_cosim.analysis.controllers import CONTROLLERS
 
     for name in scenarios.available():
         sc = load(name)

@@ -4,10 +4,10 @@ import textwrap
 
 import pytest
 
-from abs_cosim import scenario as scenarios
-from abs_cosim.loading import load
-from abs_cosim.scenario import ScenarioError, from_dict
-from abs_cosim.system import LoopGroup, build_system
+from abs_cosim.system import scenario as scenarios
+from abs_cosim.system.loading import load
+from abs_cosim.system.scenario import ScenarioError, from_dict
+from abs_cosim.system.assembly import LoopGroup, build_system
 from abs_physics.errors import ParameterError
 
 BASE = {

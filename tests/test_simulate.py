@@ -8,10 +8,10 @@ import pytest
 from abs_physics.errors import ParameterError
 
 from abs_cosim import ENGINES, SimulationError, System, simulate
-from abs_cosim.build import build_model
-from abs_cosim.loading import load
-from abs_cosim.scenario import ScenarioError
-from abs_cosim.simulation import prepare
+from abs_cosim.build.builder import build_model
+from abs_cosim.system.loading import load
+from abs_cosim.system.scenario import ScenarioError
+from abs_cosim.engines.simulation import prepare
 
 HERE = Path(__file__).parent
 
@@ -102,7 +102,7 @@ def test_a_reused_co_simulation_gives_the_same_numbers(built_fmus):
 
 def test_an_ssp_run_by_another_importer_takes_v0(built_fmus, tmp_path):
     """An .ssp given to another importer: the archive's FMU copies start at the system's values, v0 too."""
-    from abs_cosim.ssp_export import export_ssp
+    from abs_cosim.engines.ssp_export import export_ssp
 
     with System.load("panic-dry") as system:
         path = export_ssp(system, tmp_path / "panic_dry.ssp")

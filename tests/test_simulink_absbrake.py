@@ -15,9 +15,9 @@ import json
 import numpy as np
 import pytest
 
-from abs_cosim.cli import main
-from abs_cosim.compare import compare
-from abs_cosim.roles import LOCKED_SLIP
+from abs_cosim.apps.cli import main
+from abs_cosim.analysis.compare import compare
+from abs_cosim.system.roles import LOCKED_SLIP
 
 from helpers import simulink_example_in_its_own_units
 

@@ -8,9 +8,9 @@ import xml.etree.ElementTree as ET
 import pytest
 
 from abs_cosim import System, simulate
-from abs_cosim.scenario import ScenarioError
-from abs_cosim.ssp import NS, read_scenario, validate_ssp
-from abs_cosim.ssp_export import export_ssp
+from abs_cosim.system.scenario import ScenarioError
+from abs_cosim.system.ssp import NS, read_scenario, validate_ssp
+from abs_cosim.engines.ssp_export import export_ssp
 
 from helpers import with_ssd
 

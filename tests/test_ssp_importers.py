@@ -16,14 +16,14 @@ import pytest
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
-from abs_cosim.build import DEFAULT_DEST
-from abs_cosim.importers.common import stop_position
-from abs_cosim.importers.libcosim import run_job
+from abs_cosim.build.builder import DEFAULT_DEST
+from abs_cosim.engines.importers.common import stop_position
+from abs_cosim.engines.importers.libcosim import run_job
 from abs_cosim import simulate
-from abs_cosim.simulation import prepare
-from abs_cosim.ssp_export import export_ssp
-from abs_cosim.ssp_check import check
-from abs_cosim.system import build_system
+from abs_cosim.engines.simulation import prepare
+from abs_cosim.engines.ssp_export import export_ssp
+from abs_cosim.system.ssp_check import check
+from abs_cosim.system.assembly import build_system
 
 RUN_TO = {"thesis-pi": 5.5, "thesis-smc": 5.0, "panic-dry": 4.5}  # s: past each stop at 30 m/s
 
@@ -144,7 +144,7 @@ def test_a_copy_passes_every_fmu_check(archives, tmp_path):
 
 def test_the_copy_starts_at_its_values_without_any_setting(archives, tmp_path):
     """What an importer that sets nothing sees: the copy's car starts at 30 m/s, dist/'s at 20."""
-    from abs_cosim.fmi import Fmu
+    from abs_cosim.fmi.fmu import Fmu
 
     with zipfile.ZipFile(archives["thesis-pi"]) as z:
         z.extractall(tmp_path)

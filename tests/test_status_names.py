@@ -4,10 +4,10 @@ the worker and counted, filtered and printed by sweep)."""
 
 import pytest
 
-from abs_cosim.fmi import STATUS, FmuError
-from abs_cosim.master import CoSimulation
-from abs_cosim.sweep import table_text
-from abs_cosim.sweep_worker import FAILED, OK, run_case
+from abs_cosim.fmi.fmu import STATUS, FmuError
+from abs_cosim.engines.master import CoSimulation
+from abs_cosim.sweep.run import table_text
+from abs_cosim.sweep.worker import FAILED, OK, run_case
 
 
 def test_fmi_status_names_are_the_standards_in_order():
@@ -37,8 +37,8 @@ def test_sweep_rows_carry_ok_or_failed(built_fmus, tmp_path):
 
 
 def test_the_sweep_table_marks_a_failed_case_with_its_reason(built_fmus, tmp_path):
-    from abs_cosim.sweep import run_sweep
-    from abs_cosim.sweep_grid import from_dict
+    from abs_cosim.sweep.run import run_sweep
+    from abs_cosim.sweep.grid import from_dict
 
     grid = from_dict({"name": "two", "scenario": "panic-dry", "grid": {"car.v0": [6.0], "actuator.tau": [0.01, -0.01]}})
     run_sweep(grid, tmp_path / "two", workers=0, figures=False)

@@ -9,12 +9,12 @@ import time
 
 import pytest
 
-from abs_cosim.controllers import with_controller
+from abs_cosim.analysis.controllers import with_controller
 from abs_cosim import simulate
-from abs_cosim.loading import load
-from abs_cosim.scenario import ScenarioError
-from abs_cosim.sweep import METRICS, read_table, run_sweep
-from abs_cosim.sweep_grid import from_dict, load as load_grid
+from abs_cosim.system.loading import load
+from abs_cosim.system.scenario import ScenarioError
+from abs_cosim.sweep.run import METRICS, read_table, run_sweep
+from abs_cosim.sweep.grid import from_dict, load as load_grid
 
 SMALL = {
     "name": "small",
@@ -128,8 +128,8 @@ def test_shipped_grids_load():
 
 def test_a_case_s_value_reaches_the_parameters_bound_to_it(built_fmus):
     """thesis-smc's controller takes M = "@car.m": a case over car.m used to leave M at the old mass."""
-    from abs_cosim.simulation import prepare
-    from abs_cosim.sweep_worker import _drop, _MASTERS, run_case
+    from abs_cosim.engines.simulation import prepare
+    from abs_cosim.sweep.worker import _drop, _MASTERS, run_case
 
     settings = {"stop_time": 1.5}
     try:

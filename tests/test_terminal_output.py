@@ -5,12 +5,12 @@ import json
 from pathlib import Path
 from types import SimpleNamespace
 
-from abs_cosim.cli import first_sentence, main
-from abs_cosim.compare import Comparison, Entry
-from abs_cosim.controllers import CONTROLLERS
-from abs_cosim.loading import load
-from abs_cosim.scenario import available
-from abs_cosim.tables import text_table
+from abs_cosim.apps.cli import first_sentence, main
+from abs_cosim.analysis.compare import Comparison, Entry
+from abs_cosim.analysis.controllers import CONTROLLERS
+from abs_cosim.system.loading import load
+from abs_cosim.system.scenario import available
+from abs_cosim.measure.tables import text_table
 
 WIDTH = 80
 FIGURES = {"speed", "wheel_speed", "slip", "torque", "distance", "deceleration", "overview"}

@@ -5,11 +5,11 @@ import re
 import numpy as np
 import pytest
 
-from abs_cosim import mu_slip
-from abs_cosim.loading import load
-from abs_cosim.reference import Reference
-from abs_cosim.system import build_system
-from abs_cosim.values import typed
+from abs_cosim.measure import mu_slip
+from abs_cosim.system.loading import load
+from abs_cosim.engines.reference import Reference
+from abs_cosim.system.assembly import build_system
+from abs_cosim.fmi.values import typed
 from abs_physics.errors import ParameterError
 from abs_physics.peak import peak
 from abs_physics.presets import QUARTER_CAR_LOAD

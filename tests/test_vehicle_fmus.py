@@ -4,7 +4,7 @@ import fmpy
 import numpy as np
 import pytest
 
-from abs_cosim.fmi import FmuError
+from abs_cosim.fmi.fmu import FmuError
 from abs_physics import actuator as act
 from abs_physics import quarter_car as car
 from abs_physics.presets import QUARTER_CAR_PRESETS

@@ -8,7 +8,7 @@ exactly between samples. The FMU adapter (abs_fmu.controller.SampledController) 
 engine call the same object.
 
 The class attributes say how a comparison wires a controller into a scenario
-(abs_cosim.controllers.with_controller), so that no list of model names there needs to know them.
+(abs_cosim.analysis.controllers.with_controller), so that no list of model names there needs to know them.
 """
 
 from __future__ import annotations

@@ -62,7 +62,7 @@ LUGRE_PRESETS: dict[str, Preset] = {
             {**_lugre(348.0, 1.19, 0.0018, 0.5, 0.9, 12.5, 0.25), "patch_edges": 2},
             "Table 3.1 with mu_c and mu_s swapped (0.5 <= 0.9) and sigma0, sigma1 refitted",
             "sigma0 and sigma1 are the least-squares fit of eq. 3.4.11 at 20 m/s to the "
-            "Magic Formula of Table B.5 at the quarter-car load (abs_cosim.fitting; "
+            "Magic Formula of Table B.5 at the quarter-car load (abs_cosim.measure.fitting; "
             "rms error 0.03 in mu); sigma2, v_s and L as printed. It is the closest "
             "Table 3.1 tire that can give Fig. 3.4's match.",
         ),

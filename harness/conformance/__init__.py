@@ -4,6 +4,6 @@
 * ``crosscheck``- FMI Cross-Check folders, validated with FMPy's cross-check rules;
 * ``checks``    - every check on a list of FMUs, a pass/fail table.
 
-The experiment each check runs (default experiment, example input ramps) is ``abs_cosim.exercise``:
+The experiment each check runs (default experiment, example input ramps) is ``abs_cosim.build.exercise``:
 the FMU build uses it too (the FMU pages), so it sits below both.
 """

@@ -24,8 +24,8 @@ from pathlib import Path
 import numpy as np
 from fmpy import extract
 
-from ..fmi import Fmu
-from ..exercise import Exercise, exercise_for
+from ..fmi.fmu import Fmu
+from ..build.exercise import Exercise, exercise_for
 
 HOST_SOURCE = Path(__file__).with_name("fmi2_host.c")
 #: The PATH of a bare system: no virtual environment, no pyenv shims.

@@ -90,8 +90,8 @@ def _libcosim(fmu: Path, work: Path) -> tuple[bool, str]:
     """The default experiment, inputs at their start values, in libcosim and in FMPy."""
     import fmpy
 
-    from ..importers.libcosim import ImporterError, available, run_job
-    from ..exercise import exercise_for
+    from ..engines.importers.libcosim import ImporterError, available, run_job
+    from ..build.exercise import exercise_for
 
     if not available():
         return False, "libcosimpy is not installed: pip install libcosimpy"

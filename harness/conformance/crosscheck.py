@@ -9,7 +9,7 @@ the example input ramps; the reference is FMPy's ``simulate_fmu`` of it.
 Validation runs FMPy's own checks of an exported FMU (``validate_test_fmu``: sizes, model
 description, opt file, CSV columns), checks what FMPy does not (the CSV text format), and then
 imports the FMU the way a cross-checking tool would: our own co-simulation loop on
-:mod:`abs_cosim.fmi`, driven only by the files in the folder, written as an importer result
+:mod:`abs_cosim.fmi.fmu`, driven only by the files in the folder, written as an importer result
 ``results/2.0/cs/linux64/abs-cosim/{version}/{tool}/{version}/{Model}/`` and judged by FMPy's
 ``validate_cross_check_result`` against the reference. (FMPy's own importer,
 ``python -m fmpy.cross_check``, is not used: for co-simulation it ignores StepSize and it
@@ -32,8 +32,8 @@ from fmpy.cross_check.validate_vendor_repo import read_csv, validate_cross_check
 from fmpy.util import read_ref_opt_file
 
 from .._version import __version__
-from ..fmi import Fmu, FmuError
-from ..exercise import Exercise, exercise_for
+from ..fmi.fmu import Fmu, FmuError
+from ..build.exercise import Exercise, exercise_for
 
 FMI_VERSION, FMI_TYPE, PLATFORM = "2.0", "cs", "linux64"
 PLATFORMS = ("c-code", "darwin64", "linux32", "linux64", "win32", "win64")

@@ -19,9 +19,9 @@ from pathlib import Path
 import numpy as np
 import scipy
 
-from abs_cosim import scenario
-from abs_cosim.compare import compare
-from abs_cosim.demo import RUNS
+from abs_cosim.system import scenario
+from abs_cosim.analysis.compare import compare
+from abs_cosim.apps.demo import RUNS
 from abs_cosim import simulate
 
 OUT = Path(__file__).with_name("metrics.json")

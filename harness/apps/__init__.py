@@ -1,0 +1,1 @@
+"""The applications: command line, demo, report, README tables, progress, machine description."""

@@ -1,0 +1,174 @@
+"""One instance's inputs and outputs as the master's inner loop uses them: batched and cached.
+
+A communication point reads and writes a handful of scalars per FMU. Through FMPy each one is a
+call that first builds its ctypes arrays; through pythonfmu each call also crosses into Python.
+That per-call cost, not the physics, was most of a step. So, per instance:
+
+* the Real inputs the master gives are staged and sent in one ``fmi2SetReal`` when the instance is
+  next read or stepped, and an input given the value it already holds is not sent again;
+* the Real outputs it reads are kept until they can change: until the instance steps or is
+  initialised, or an input they depend on directly takes a new value (the FMU's ModelStructure; a
+  variable without declared dependencies depends on every input, an input read back only on
+  itself). After a step the first read fetches all of them in one ``fmi2GetReal``; later, only the
+  one asked for (inside a loop solve, one output changes at a time).
+
+Nothing is approximated: an FMU's outputs at a communication point are functions of its state,
+parameters and inputs, and those are the only events that change them. Other variable types
+(Integer, Boolean, String) go through :class:`~abs_cosim.fmi.fmu.Instance` one by one, uncached.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import functools
+from functools import partial
+
+from .fmu import Instance
+
+@functools.cache
+def _reals(n: int):
+    return ctypes.c_double * n
+
+
+@functools.cache
+def _vrs(n: int):
+    return ctypes.c_uint * n
+
+
+class InstanceIO:
+    """Staged inputs and cached outputs of one instance (see the module docstring).
+
+    ``inputs``: the variables the master sets; ``outputs``: those it reads; ``dependencies``:
+    output -> the inputs it depends on directly, or None for all of them.
+    """
+
+    def __init__(self, instance: Instance, inputs, outputs, dependencies: dict):
+        self.instance = instance
+        variables = instance.fmu.variables
+        real_in = [n for n in dict.fromkeys(inputs) if variables[n].type == "Real"]
+        real_out = [n for n in dict.fromkeys(outputs) if variables[n].type == "Real"]
+        self._in_index = {n: i for i, n in enumerate(real_in)}
+        self._in_vr = [variables[n].vr for n in real_in]
+        self._out_index = {n: j for j, n in enumerate(real_out)}
+        self._out_vr = [variables[n].vr for n in real_out]
+        self._all_out_vr = _vrs(len(real_out))(*self._out_vr)
+        self._in_vr_one = [_vrs(1)(vr) for vr in self._in_vr]     # the common case: one value
+        self._out_vr_one = [_vrs(1)(vr) for vr in self._out_vr]
+        self._one_value = _reals(1)()
+        self._out_value = _reals(len(real_out))()
+
+        # input index -> the output indices it can change
+        def depends(output: str, on: str) -> bool:
+            if variables[output].causality == "input":  # an input reads back what was set
+                return output == on
+            return dependencies.get(output) is None or on in dependencies[output]
+
+        self._affects = [tuple(j for j, o in enumerate(real_out) if depends(o, name)) for name in real_in]
+        self._everything = frozenset(range(len(real_out)))
+        self._get = instance.c_function("fmi2GetReal")
+        self._set = instance.c_function("fmi2SetReal")
+        self._do_step = instance.c_function("fmi2DoStep")
+        self._component = instance.component
+        self.forget()
+
+    # ------------------------------------------------------------------ state of the cache
+    def forget(self) -> None:
+        """After instantiation or fmi2Reset: inputs hold unknown values, every output is stale."""
+        self._in_value = [None] * len(self._in_vr)
+        self._pending: dict[int, float] = {}
+        self.outputs_changed()
+
+    def outputs_changed(self) -> None:
+        """Every output is stale (parameters set, initialisation left, or a state restored)."""
+        self._stale = set(self._everything)
+
+    # ---------------------------------------------------------------------------- access
+    def reader(self, name: str):
+        """A function of no arguments returning variable ``name`` (the master's hot path)."""
+        j = self._out_index.get(name)
+        if j is None:
+            return partial(self.get, name)
+        return partial(self._get_at, j)
+
+    def writer(self, name: str):
+        """A function of one argument setting input ``name``."""
+        i = self._in_index.get(name)
+        if i is None:
+            return partial(self.set, name)
+        return partial(self._set_at, i)
+
+    def _get_at(self, j: int):
+        if j in self._stale:
+            self._read(j)
+        return self._out_value[j]
+
+    def _set_at(self, i: int, value) -> None:
+        if self._in_value[i] == value:
+            return
+        self._in_value[i] = value
+        self._pending[i] = value
+        self._stale.update(self._affects[i])
+
+    def set(self, name: str, value) -> None:
+        i = self._in_index.get(name)
+        if i is None:
+            self.instance.set(**{name: value})
+            self.outputs_changed()
+        else:
+            self._set_at(i, value)
+
+    def get(self, name: str):
+        j = self._out_index.get(name)
+        if j is None:
+            self.flush()
+            return self.instance.get(name)
+        return self._get_at(j)
+
+    def step(self, t: float, h: float) -> None:
+        if self._pending:
+            self.flush()
+        inst = self.instance
+        inst.time = t
+        status = self._do_step(self._component, t, h, 1)
+        if status > 1:
+            raise inst.fail("fmi2DoStep", status)
+        inst.time = t + h
+        self.outputs_changed()
+
+    # --------------------------------------------------------------------------- the calls
+    def flush(self) -> None:
+        """Send the staged inputs, in one call."""
+        pending = self._pending
+        if not pending:
+            return
+        n = len(pending)
+        if n == 1:
+            (i, value), = pending.items()
+            vrs, values = self._in_vr_one[i], self._one_value
+            values[0] = value
+        else:
+            vrs = _vrs(n)(*[self._in_vr[i] for i in pending])
+            values = _reals(n)(*pending.values())
+        self._pending = {}
+        status = self._set(self._component, vrs, n, values)
+        if status > 1:
+            self._in_value = [None] * len(self._in_vr)  # what the FMU kept is unknown now
+            raise self.instance.fail("fmi2SetReal", status)
+
+    def _read(self, j: int) -> None:
+        """Fetch output ``j``; after a step (every output stale) fetch them all, in one call."""
+        if self._pending:
+            self.flush()
+        if len(self._stale) == len(self._out_vr):
+            status = self._get(self._component, self._all_out_vr, len(self._out_vr), self._out_value)
+            stale = set()
+        else:
+            values = self._one_value
+            status = self._get(self._component, self._out_vr_one[j], 1, values)
+            self._out_value[j] = values[0]
+            stale = self._stale
+            stale.discard(j)
+        if status > 1:
+            self.outputs_changed()
+            raise self.instance.fail("fmi2GetReal", status)
+        self._stale = stale

@@ -1,0 +1,1 @@
+"""Parameter sweeps: grids, the worker that runs one case, the runner (in process or on Dask)."""

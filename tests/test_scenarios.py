@@ -7,7 +7,8 @@ import pytest
 from abs_cosim.system import scenario as scenarios
 from abs_cosim.system.loading import load
 from abs_cosim.system.scenario import ScenarioError, from_dict
-from abs_cosim.system.assembly import LoopGroup, build_system
+from abs_cosim.system.assembly import build_system
+from abs_cosim.system.graph import LoopGroup
 from abs_physics.errors import ParameterError
 
 BASE = {

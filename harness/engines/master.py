@@ -41,7 +41,8 @@ from ..fmi.fmu import STATUS, FmuError
 from ..fmi.ports import InstanceIO
 from ..system.results import Result
 from ..system.scenario import ScenarioError, parse_signal
-from ..system.assembly import LoopGroup, System, step_count
+from ..system.assembly import System, step_count
+from ..system.graph import LoopGroup
 
 
 class SimulationError(RuntimeError):

@@ -22,7 +22,8 @@ from . import loops
 from .master import SimulationError, recorded_columns
 from ..system.results import Result
 from ..system.scenario import ScenarioError
-from ..system.assembly import LoopGroup, System, step_count
+from ..system.assembly import System, step_count
+from ..system.graph import LoopGroup
 
 
 class Reference:

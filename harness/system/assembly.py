@@ -7,14 +7,8 @@ and unit, no input is fed twice, every input is fed, set or listed in
 ``open_inputs``, each component's step is a whole multiple of the base step,
 each binding ("@car.m") names a parameter and makes no cycle. The values
 themselves are the FMUs' to judge: ``check_parameters`` has each FMU take them
-before a run. Then the declared output dependencies (ModelStructure/Outputs)
-give
-
-* the order in which outputs are passed on at a communication point (direct
-  feedthrough first), with algebraic loops found as strongly connected
-  components, to be iterated;
-* the Gauss-Seidel stepping order: a component that reads another's states
-  (outputs without direct feedthrough) steps after it.
+before a run. Then the declared output dependencies give the order outputs are
+passed on and the stepping order (``graph``).
 """
 
 from __future__ import annotations
@@ -28,6 +22,7 @@ from abs_physics.presets import apply_preset
 from abs_physics.registry import MODELS
 
 from ..fmi.fmu import Fmu
+from .graph import LoopGroup, propagation_order, stepping_order
 from .scenario import Connection, Scenario, ScenarioError, StopCondition, parse_signal
 from .roles import DEFAULT_STOP_SPEED, find
 from ..fmi.values import typed
@@ -68,13 +63,6 @@ class Component:
                 deps[unknown.variable.name] = tuple(d.name for d in unknown.dependencies
                                                     if d.causality == "input")
         return deps
-
-
-@dataclass
-class LoopGroup:
-    """Outputs that depend on each other within a communication point (an algebraic loop)."""
-
-    outputs: list  # [(component, output)]
 
 
 @dataclass
@@ -169,8 +157,8 @@ def build_system(scenario: Scenario, dist: Path | None = None) -> System:
         resolve_bindings(system)
         check_system(system)
         _default_stop(system)
-        system.propagation = _propagation_order(system)
-        system.stepping_order = _stepping_order(system)
+        system.propagation = propagation_order(system)
+        system.stepping_order = stepping_order(system)
         return system
     except Exception:
         for fmu in opened:
@@ -393,85 +381,6 @@ def check_preset_overrides(comp: Component) -> None:
 
 def _a(word: str) -> str:
     return ("an " if word[0] in "aeiou" else "a ") + word
-
-
-def _output_graph(system: System):
-    """Nodes: connected outputs. Edge a -> b if a feeds an input that b depends on directly."""
-    deps = {name: comp.output_dependencies() for name, comp in system.components.items()}
-    nodes = sorted({(c.src, c.output) for c in system.connections},
-                   key=lambda n: (system.components[n[0]].order, n[1]))
-    edges = {n: [] for n in nodes}
-    for c in system.connections:
-        for node in nodes:
-            comp, output = node
-            if comp != c.dst:
-                continue
-            needs = deps[comp].get(output, ())
-            if needs is None or c.input in needs:
-                edges[(c.src, c.output)].append(node)
-    return nodes, edges
-
-
-def _strongly_connected(nodes, edges) -> list[list]:
-    """Tarjan's algorithm; components come out in reverse topological order."""
-    index, low, on_stack, stack, result = {}, {}, set(), [], []
-    counter = [0]
-
-    def visit(v):
-        index[v] = low[v] = counter[0]
-        counter[0] += 1
-        stack.append(v)
-        on_stack.add(v)
-        for w in edges[v]:
-            if w not in index:
-                visit(w)
-                low[v] = min(low[v], low[w])
-            elif w in on_stack:
-                low[v] = min(low[v], index[w])
-        if low[v] == index[v]:
-            group = []
-            while True:
-                w = stack.pop()
-                on_stack.discard(w)
-                group.append(w)
-                if w == v:
-                    break
-            result.append(group)
-
-    for v in nodes:
-        if v not in index:
-            visit(v)
-    return result
-
-
-def _propagation_order(system: System) -> list:
-    nodes, edges = _output_graph(system)
-    order = []
-    rank = {n: i for i, n in enumerate(nodes)}
-    for group in reversed(_strongly_connected(nodes, edges)):
-        group.sort(key=rank.get)
-        if len(group) == 1 and group[0] not in edges[group[0]]:
-            order.append(group[0])
-        else:
-            order.append(LoopGroup(group))
-    return order
-
-
-def _stepping_order(system: System) -> list[str]:
-    """Kahn's algorithm on 'reads my states' edges, declaration order breaking ties and cycles."""
-    deps = {name: comp.output_dependencies() for name, comp in system.components.items()}
-    after = {name: set() for name in system.components}  # name -> components that must step first
-    for c in system.connections:
-        if c.src != c.dst and deps[c.src].get(c.output) == ():
-            after[c.dst].add(c.src)
-    remaining = sorted(system.components, key=lambda n: system.components[n].order)
-    order = []
-    while remaining:
-        ready = [n for n in remaining if not (after[n] & set(remaining))]
-        pick = ready[0] if ready else remaining[0]  # a cycle of states: keep declaration order
-        order.append(pick)
-        remaining.remove(pick)
-    return order
 
 
 def step_count(scenario: Scenario) -> int:

@@ -30,7 +30,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from .errors import require_choice
+from .errors import require_choice, require_range
 from .lugre import LuGreParams, stribeck, viscous
 from .presets import DEFAULT_LUGRE_PRESET, LUGRE_PRESETS, lugre_params
 from .slip import braking_kinematics
@@ -81,6 +81,14 @@ def peak_table(p: LuGreParams, edges: int, theta: float, slip_max: float = 1.0):
     from .peak import PeakTable
 
     return PeakTable(lambda s, v: braking_mu(s, v, theta, p, edges), slip_max)
+
+
+def believed_peak_table(p: LuGreParams, values: dict):
+    """lambda*(v) of a model-based controller: its own steady LuGre curve ``p`` on the road it
+    believes in (``theta_hat`` > 0), with ``patch_edges`` 1 or 2 (the PI and sliding-mode references)."""
+    theta_hat = require_range("theta_hat", values["theta_hat"], 0.0, None, lo_open=True)
+    edges = int(require_choice("patch_edges", values["patch_edges"], (1, 2)))
+    return peak_table(p, edges, theta_hat)
 
 
 @dataclass(frozen=True)

@@ -28,8 +28,8 @@ from dataclasses import dataclass, replace
 
 from . import modulation, slip
 from .controller import Sampled
-from .errors import require_choice, require_range
-from .lugre_steady import peak_table
+from .errors import require_range
+from .lugre_steady import believed_peak_table
 from .peak import PeakTable
 from .presets import PI_PRESETS, lugre_params
 
@@ -108,9 +108,7 @@ class PIController(Sampled):
     @classmethod
     def from_values(cls, values):
         params = PIParams.from_values(values)
-        theta_hat = require_range("theta_hat", values["theta_hat"], 0.0, None, lo_open=True)
-        edges = int(require_choice("patch_edges", values["patch_edges"], (1, 2)))
-        return cls(params, peak_table(lugre_params(values).validated(), edges, theta_hat))
+        return cls(params, believed_peak_table(lugre_params(values).validated(), values))
 
     def initial_discrete(self, u):
         return PIState()

@@ -30,9 +30,9 @@ import numpy as np
 
 from . import modulation
 from .controller import Sampled
-from .errors import require_choice, require_range
+from .errors import require_range
 from .lugre import LuGreParams, stribeck
-from .lugre_steady import peak_table
+from .lugre_steady import believed_peak_table
 from .peak import PeakTable
 from .presets import SMC_PRESETS, lugre_params
 
@@ -124,9 +124,7 @@ class SlidingModeController(Sampled):
     @classmethod
     def from_values(cls, values):
         params = SMCParams.from_values(values)
-        theta_hat = require_range("theta_hat", values["theta_hat"], 0.0, None, lo_open=True)
-        edges = int(require_choice("patch_edges", values["patch_edges"], (1, 2)))
-        return cls(params, peak_table(params.lugre, edges, theta_hat))
+        return cls(params, believed_peak_table(params.lugre, values))
 
     def initial_discrete(self, u):
         return SMCState(lam_prev=self.table.slip(u["v"]))

@@ -1,10 +1,10 @@
-"""Brake actuator (exact lag, rate limits, valves, driver cap), driver profiles and road tables."""
+"""Brake actuator (exact lag, rate limits, valves, driver cap), driver profiles and road tables: the physics,
+the physics objects and the FMUs through FMPy."""
 
 import pytest
 from scipy.integrate import solve_ivp
 
-from abs_physics import actuator as act
-from abs_physics import driver, lugre_steady, road
+from abs_physics import actuator as act, driver, lugre_steady, road
 from abs_physics.errors import ParameterError
 from abs_physics.peak import peak
 from abs_physics.presets import LUGRE_PRESETS, lugre_params
@@ -164,3 +164,53 @@ def test_actuator_object_one_law_for_both_engines():
         valve.derivatives(0.0, [10.0], {**u, "valve": 3})
     with pytest.raises(ParameterError, match="valve = -3 is not a known value"):
         act.BrakeActuator.from_values({**values, "valve": -3})
+
+
+def test_actuator_lag_and_driver_cap(instance):
+    inst = instance("BrakeActuator")
+    inst.initialize(tau=0.02, rate_apply=40000.0, modulating=True, Tb_cmd=2000.0, Tb_driver=3000.0)
+    p = act.ActuatorParams(mode=0, tau=0.02, rate_apply=40000.0, rate_release=0.0, Tb_max=4000.0, modulating=True,
+                           K_p=25.0, fast_build=1000.0, slow_build=300.0, slow_dump=300.0, fast_dump=1500.0)
+    torque = 0.0
+    for k in range(50):
+        inst.step(k * 2e-3, 2e-3)
+        torque = act.torque_step(torque, 2000.0, 2e-3, p)
+        assert inst.get("Tb") == pytest.approx(torque, rel=1e-13)
+    inst.set(Tb_driver=800.0)  # the driver eases off: the ABS may never exceed the demand
+    assert inst.get("Tb") == 800.0 and inst.get("p") == pytest.approx(32.0)
+
+
+def test_actuator_valve_mode(instance):
+    inst = instance("BrakeActuator")
+    inst.initialize(mode=1, valve=2, Tb_driver=4000.0)
+    for k in range(10):
+        inst.step(k * 1e-3, 1e-3)
+    assert inst.get("p") == pytest.approx(10.0) and inst.get("Tb") == pytest.approx(250.0)
+    inst.set(valve=-1)
+    for k in range(10, 20):
+        inst.step(k * 1e-3, 1e-3)
+    assert inst.get("p") == pytest.approx(7.0)
+
+
+def test_road_table_and_presets(instance):
+    road = instance("Road")
+    road.initialize(table="0 1; 20 8", interpolation=0)
+    values = []
+    for x in (0.0, 19.99, 20.0, 35.0):
+        road.set(x=x)
+        values.append(road.get("theta"))
+    assert values == [1.0, 1.0, 8.0, 8.0]
+    wet = instance("Road", "wet")
+    wet.initialize(preset="wet")
+    assert wet.get("theta") == pytest.approx(1.33)
+
+
+def test_driver_fig_4_2_second_timing(instance):
+    inst = instance("Driver")
+    inst.initialize(fig42_timing=2)
+    seen = {}
+    for k in range(2000):
+        t = k * 1e-3
+        seen[round(t, 3)] = inst.get("Tb_driver")
+        inst.step(t, 1e-3)
+    assert [seen[t] for t in (0.55, 0.65, 1.0, 1.25, 1.5, 1.85)] == pytest.approx([200, 1100, 2000, 1000, 0, 500])

@@ -1,9 +1,13 @@
-"""Each FMU's default experiment shows what the model is for, not a start-up artefact."""
+"""Each FMU simulates with no argument, and its default experiment shows what the model is for, not a
+start-up artefact."""
 
 import fmpy
+import numpy as np
 import pytest
 
 from abs_physics.presets import WHEEL_RADIUS
+
+from conftest import ALL_MODELS
 
 LUGRE = ("LuGreLumpedTire", "LuGreDistributedTire")
 
@@ -27,3 +31,10 @@ def test_a_rolling_start_is_undeflected(instance, model, v0):
     inst.initialize(v=v0, omega=v0 / WHEEL_RADIUS)
     assert inst.get("z") == 0.0
     assert abs(inst.get("mu")) < 1e-12
+
+
+@pytest.mark.parametrize("model", ALL_MODELS)
+def test_every_fmu_simulates_with_no_argument(built_fmus, model):
+    result = fmpy.simulate_fmu(str(built_fmus[model]))
+    assert len(result) > 10
+    assert all(np.all(np.isfinite(result[name])) for name in result.dtype.names)

@@ -1,9 +1,8 @@
-"""Bad input to a tire FMU: fmi2Error (not Fatal) with a message naming variable, value and range.
+"""Bad input to an FMU: fmi2Error (not Fatal) with a message naming variable, value and range.
 
 Everything goes through FMPy, so the importer's view is tested: the host
 process survives, receives the message in its logger, and can free the
-instance and make a new one.
-"""
+instance and make a new one."""
 
 import math
 
@@ -14,6 +13,7 @@ from abs_cosim.fmi.fmu import FmuError
 from conftest import TIRE_MODELS
 
 FMI2_ERROR = 3
+
 
 # model, phase ("init": set before exitInitializationMode; "run": set during the run), values,
 # the failing FMI function, and what the message must say.
@@ -107,3 +107,22 @@ def test_a_new_instance_works_after_an_error(instance, model):
     good.initialize()
     good.step(0.0, 1e-3)
     assert good.get("mu") < 0
+
+
+@pytest.mark.parametrize("model, values, message", [
+    ("QuarterCar", dict(J=0.0), "J = 0 is out of range"),
+    ("QuarterCar", dict(m_eq=600.0), "m_eq = 600 is out of range: allowed [0, 415)"),
+    ("QuarterCar", dict(slip0=1.5), "slip0 = 1.5 is out of range: allowed [0, 1]"),
+    ("QuarterCar", dict(preset="sports"), "preset = 'sports' is not a known value"),
+    ("BrakeActuator", dict(tau=-0.01), "tau = -0.01 is out of range"),
+    ("BrakeActuator", dict(valve=3), "valve = 3 is not a known value: allowed one of -2, -1, 0, 1, 2"),
+    ("Road", dict(table="0 1; 10"), "table = '0 1; 10' is out of range"),
+    ("Road", dict(theta_constant=0.0), "theta_constant = 0 is out of range: allowed (0, inf)"),
+    ("Driver", dict(profile="pulse"), "profile = 'pulse' is not a known value"),
+    ("Driver", dict(profile="ramp", rate=0.0), "rate = 0 is out of range"),
+])
+def test_bad_values_give_fmi2error(instance, model, values, message):
+    inst = instance(model)
+    with pytest.raises(FmuError) as caught:
+        inst.initialize(**values)
+    assert caught.value.status == 3 and any(message in m for m in caught.value.messages), caught.value.messages

@@ -6,7 +6,8 @@
 * The harness (package abs_cosim) reaches the physics only through the registry and the model objects;
   it imports no equation module of abs_physics (the reference engine's second copy of the laws is gone).
 * The layers the README draws are the folders of harness/ and the layers of the import contract.
-"""
+* The test suite's own rule: no test module imports another (what several share lives in helpers.py or
+  in conftest.py's fixtures), so that a test file can be moved, split or merged without breaking another."""
 
 from __future__ import annotations
 
@@ -15,13 +16,16 @@ import re
 import tomllib
 from pathlib import Path
 
+from abs_cosim.build.builder import discover_models, load_slave_class
 from abs_physics.model import Model
 from abs_physics.registry import MODELS
 
-from abs_cosim.build.builder import discover_models, load_slave_class
-
 ROOT = Path(__file__).resolve().parents[1]
+
+
 HARNESS = ROOT / "harness"
+
+
 #: what the harness may import from abs_physics: no equations, only checks, parameter sets, the registry,
 #: the model base class and the generic helpers over a curve or a table
 ALLOWED = {"abs_physics", "abs_physics.errors", "abs_physics.presets", "abs_physics.registry",
@@ -77,3 +81,24 @@ def test_the_readme_layout_names_the_layers_of_the_contract():
     drawn = re.findall(r"^\s*(\w+)/", layout, re.M)
     for layer in layers:
         assert layer in drawn, f"README Layout does not draw {layer}/"
+
+
+TESTS = Path(__file__).resolve().parent
+
+
+def _imported(path: Path) -> set[str]:
+    names = set()
+    for node in ast.walk(ast.parse(path.read_text(), str(path))):
+        if isinstance(node, ast.Import):
+            names |= {a.name.split(".")[0] for a in node.names}
+        elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+            names.add(node.module.split(".")[0])
+    return names
+
+
+def test_no_test_module_imports_another():
+    modules = {p.stem for p in TESTS.rglob("test_*.py")}
+    assert len(modules) > 40  # the suite itself, not an empty glob
+    found = {f"{p.relative_to(TESTS)} imports {name}" for p in sorted(TESTS.rglob("*.py"))
+             for name in _imported(p) & modules}
+    assert found == set()

@@ -1,10 +1,12 @@
-"""Quarter car physics: friction brake (lock, hold, release), no negative omega, stops, presets."""
+"""The quarter car: its physics (friction brake: lock, hold, release; no negative omega; stops; presets),
+its physics object, and its FMU through FMPy (steps as the physics, state save/restore, refused inputs)."""
 
 import math
 
 import numpy as np
 import pytest
 
+from abs_cosim.fmi.fmu import FmuError
 from abs_physics import quarter_car as car
 from abs_physics.errors import ParameterError
 from abs_physics.presets import QUARTER_CAR_PRESETS
@@ -152,3 +154,53 @@ def test_quarter_car_object_one_car_for_both_engines():
     locked_start = car_model(slip0=1.0)
     assert locked_start.initial(u)[2] == 0.0 and locked_start.initial_discrete(u) is True
     assert car_model(slip0=1.0).initial_discrete({"Fx": -3000.0, "Tb": 0.0}) is False  # it spins up at once
+
+
+def car_params(preset):
+    values = QUARTER_CAR_PRESETS[preset].values
+    return car.QuarterCarParams(**{k: values[k] for k in car.QuarterCarParams.__dataclass_fields__})
+
+
+def test_quarter_car_steps_as_the_physics(instance):
+    inst = instance("QuarterCar", "car")
+    inst.initialize(preset="thesis-ch4-as-coded", v0=25.0)
+    p = car_params("thesis-ch4-as-coded")
+    state = car.CarState(25.0, 25.0 / p.R, 0.0)
+    t = 0.0
+    for k in range(1000):
+        Fx, Tb = -2500.0 - k, 1500.0 + 3 * k
+        inst.set(Fx=Fx, Tb=Tb)
+        Fz = inst.get("Fz")
+        assert Fz == pytest.approx(car.normal_load(car.body_acceleration(Fx, state.v, p), p), rel=1e-13)
+        inst.step(t, 1e-3)
+        t += 1e-3
+        state = car.step(state, Fx, Tb, Fz, 1e-3, p)
+    assert inst.get("v", "omega", "x") == pytest.approx([state.v, state.omega, state.x], rel=1e-13)
+    assert inst.get("omega") == 0.0  # the brake torque outgrew the tire's: locked before 1 s
+
+
+def test_quarter_car_state_save_restore(instance):
+    inst = instance("QuarterCar", "car")
+    inst.initialize(v0=20.0)
+    inst.set(Fx=-3000.0, Tb=1200.0)
+    for k in range(10):
+        inst.step(k * 1e-3, 1e-3)
+    saved = inst.get_state()
+    runs = []
+    for _ in range(2):
+        inst.set_state(saved)
+        rows = []
+        for k in range(10, 40):
+            inst.set(Tb=1200.0 + 50 * k)
+            inst.step(k * 1e-3, 1e-3)
+            rows.append(inst.get("v", "omega", "x", "Fz"))
+        runs.append(rows)
+    assert runs[0] == runs[1]
+
+
+def test_negative_brake_torque_is_refused(instance):
+    inst = instance("QuarterCar")
+    inst.initialize()
+    with pytest.raises(FmuError) as caught:
+        inst.set(Tb=-10.0)
+    assert "Tb = -10 is out of range: allowed [0, inf)" in caught.value.messages[-1]

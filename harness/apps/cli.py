@@ -325,13 +325,17 @@ def _export_container(args) -> int:
 
 
 def _validate_ssp(args) -> int:
+    return _check_ssp(Path(args.ssp), args.json)
+
+
+def _check_ssp(path: Path, as_json: bool) -> int:
+    """validate-ssp (and validate FILE.ssp): which importer of the archive would see which values."""
     from ..system import ssp_check
 
-    path = Path(args.ssp)
     if not path.is_file():
         raise UsageError(f"SSP file {path} not found")
     report = ssp_check.check(path)
-    print(json.dumps(report.as_json(), indent=2, default=str) if args.json else ssp_check.table(report))
+    print(json.dumps(report.as_json(), indent=2, default=str) if as_json else ssp_check.table(report))
     return 0 if report.ok else 1
 
 
@@ -344,7 +348,7 @@ def _validate(args) -> int:
     if archives:  # an SSP archive: which importer would see which values (validate-ssp)
         if len(args.fmus) != 1 or args.checks or args.keep:
             raise UsageError("validate FILE.ssp takes one .ssp file and --json only (FMUs are checked apart)")
-        return _validate_ssp(argparse.Namespace(ssp=archives[0], json=args.json))
+        return _check_ssp(Path(archives[0]), args.json)
     checks = args.checks or CHECKS
     if args.fmus:
         fmus = [Path(f) for f in args.fmus]
@@ -555,6 +559,7 @@ def make_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("build", help="build the FMUs into dist/ (same as build_fmu.py)")
     add_build_arguments(p)
     p.set_defaults(run=_build)
+    parser.set_defaults(commands=tuple(sub.choices))  # for the message when none is given
     return parser
 
 
@@ -568,8 +573,8 @@ def main(argv=None) -> int:
     try:
         args = make_parser().parse_args(argv)
         if not getattr(args, "run", None):
-            raise UsageError("a command is required: demo, run, compare, scenarios, mu-slip, build, export-ssp, "
-                             "export-container, validate, validate-ssp, sweep or report (see 'abs-cosim --help')")
+            *others, last = args.commands
+            raise UsageError(f"a command is required: {', '.join(others)} or {last} (see 'abs-cosim --help')")
         return args.run(args)
     except (UsageError, ParameterError, BuildError, ScenarioError, FmuError) as err:
         print(f"abs-cosim: error: {err}", file=sys.stderr)

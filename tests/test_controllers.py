@@ -217,7 +217,7 @@ def test_controller_state_save_restore(instance, model, inputs):
 
 @pytest.mark.parametrize("model, values, message", [
     ("PIController", dict(Kp=-1.0), "Kp = -1 is out of range: allowed [0, inf)"),
-    ("PIController", dict(Ts=0.0), "Ts = 0 is out of range: allowed (0, inf)"),
+    ("PIController", dict(Ts=0.0), "Ts = 0 is out of range: allowed [1e-06, 1]"),
     ("PIController", dict(preset="aggressive"), "preset = 'aggressive' is not a known value"),
     ("SlidingModeController", dict(Ka=-675.0), "Ka = -675 is out of range"),
     ("SlidingModeController", dict(Ts=-0.005), "Ts = -0.005 is out of range"),
@@ -284,7 +284,7 @@ def test_the_fmu_is_its_registered_physics_object(instance, model):
 @pytest.mark.parametrize("model, values, message", [
     ("PIController", dict(theta_hat=0.0), "theta_hat = 0 is out of range: allowed (0, inf)"),
     ("PIController", dict(patch_edges=3), "patch_edges = 3 is not a known value: allowed one of 1, 2"),
-    ("PIController", dict(Ts=0.0), "Ts = 0 is out of range: allowed (0, inf)"),
+    ("PIController", dict(Ts=0.0), "Ts = 0 is out of range: allowed [1e-06, 1]"),
     ("SlidingModeController", dict(theta_hat=-1.0), "theta_hat = -1 is out of range: allowed (0, inf)"),
     ("SlidingModeController", dict(patch_edges=0), "patch_edges = 0 is not a known value"),
     ("RuleBasedABS", dict(Ts=-1.0), "Ts = -1 is out of range"),

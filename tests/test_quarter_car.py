@@ -110,7 +110,7 @@ def car_model(preset="thesis-ch5-as-coded", **changes):
 
 
 @pytest.mark.parametrize("changes, message", [
-    (dict(v0=-1.0), r"v0 = -1 is out of range: allowed \[0, inf\)"),
+    (dict(v0=-1.0), r"v0 = -1 is out of range: allowed \[0, 100\]"),
     (dict(slip0=1.5), r"slip0 = 1.5 is out of range: allowed \[0, 1\]"),
     (dict(J=0.0), "J = 0 is out of range"),
 ])

@@ -17,7 +17,7 @@ import math
 from dataclasses import dataclass
 
 from . import modulation, slip
-from .controller import Sampled
+from .controller import Sampled, require_sample_period
 from .errors import require_range
 
 LBF_FT = 4.4482216152605 * 0.3048  # N m per lbf ft
@@ -37,8 +37,9 @@ class BangBangParams:
 
     def validated(self) -> "BangBangParams":
         require_range("slip_d", self.slip_d, 0.0, 1.0, lo_open=True, hi_open=True)
-        for name in ("k", "T_B", "P_max", "Kf", "Ts", "R", "v_eps"):
+        for name in ("k", "T_B", "P_max", "Kf", "R", "v_eps"):
             require_range(name, getattr(self, name), 0.0, None, lo_open=True)
+        require_sample_period(self.Ts)
         return self
 
     @classmethod

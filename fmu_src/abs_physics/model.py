@@ -27,6 +27,11 @@ from typing import Any, Callable, ClassVar, Mapping
 
 Inputs = Mapping[str, Any]
 
+#: the most internal iterations (sub-steps, samples) one FMU step may take: a bound no legal use
+#: reaches (QuarterCar: 1000 s in one doStep; a controller at Ts = 1 ms: 1000 s) and that keeps a
+#: hostile step size from hanging the host (issue 11)
+MAX_SUBSTEPS = 1_000_000
+
 
 @dataclass(frozen=True)
 class Event:
@@ -84,6 +89,10 @@ class Model:
     def step(self, t: float, h: float, x, u: Inputs, d=None) -> list[float]:
         """The continuous state at t + h with the inputs held over the step (the FMU's doStep)."""
         return list(x)
+
+    def substeps(self, h: float) -> float:
+        """How many internal iterations ``step`` takes over h (a float: h may be absurd)."""
+        return 1.0
 
     def sample(self, t: float, x, u: Inputs, d):
         """The discrete state after a sample at time t (only models with a sample_period)."""

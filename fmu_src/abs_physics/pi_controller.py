@@ -27,7 +27,7 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 from . import modulation, slip
-from .controller import Sampled
+from .controller import Sampled, require_sample_period
 from .errors import require_range
 from .lugre_steady import believed_peak_table
 from .peak import PeakTable
@@ -49,7 +49,7 @@ class PIParams:
     def validated(self) -> "PIParams":
         require_range("Kp", self.Kp, 0.0, None)
         require_range("Ki", self.Ki, 0.0, None)
-        require_range("Ts", self.Ts, 0.0, None, lo_open=True)
+        require_sample_period(self.Ts)
         require_range("slip_max", self.slip_max, 0.0, 1.0, lo_open=True)
         require_range("Tb_max", self.Tb_max, 0.0, None, lo_open=True)
         require_range("R", self.R, 0.0, None, lo_open=True)

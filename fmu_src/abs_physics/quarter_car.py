@@ -26,9 +26,14 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, fields
 
-from .errors import require_choice, require_range
-from .model import Event, Model
+from .errors import ParameterError, require_choice, require_range
+from .model import MAX_SUBSTEPS, Event, Model
 from .presets import DEFAULT_QUARTER_CAR_PRESET, QUARTER_CAR_PRESETS
+
+#: the longest RK4 sub-step of ``step`` [s]
+SUBSTEP = 1e-3
+#: the largest initial speed [m/s] (360 km/h: no road vehicle is faster; 1e300 would overflow)
+V0_MAX = 100.0
 
 ROLLING_NONE, ROLLING_EQ_4_5, ROLLING_AS_CODED = 0, 1, 2
 AXLE_NONE, AXLE_FRONT, AXLE_REAR = 0, 1, -1
@@ -156,7 +161,11 @@ def step(state: CarState, Fx: float, Tb: float, Fz: float, h: float, p: QuarterC
     instant it reaches 0 is found exactly; there the friction rule decides
     between sticking and turning on.
     """
-    n = max(1, math.ceil(h / 1e-3 - 1e-9))
+    n = substep_count(h)
+    if n > MAX_SUBSTEPS:
+        raise ParameterError("communicationStepSize", h, f"(0, {MAX_SUBSTEPS * SUBSTEP:g}] s",
+                             f"{n:.3g} sub-steps of {SUBSTEP:g} s: at most {MAX_SUBSTEPS} per step")
+    n = int(n)
     dt = h / n
     v, omega, x = state.v, state.omega, state.x
     tire_torque = -p.R * Fx
@@ -166,6 +175,12 @@ def step(state: CarState, Fx: float, Tb: float, Fz: float, h: float, p: QuarterC
         omega = max(omega + dt * wheel_acceleration(omega, tire_torque, resist, p.J), 0.0)
         v, x = v_new, x_new
     return CarState(v, omega, x)
+
+
+def substep_count(h: float) -> float:
+    """The number of RK4 sub-steps ``step`` takes over h: ceil(h / SUBSTEP), at least 1 (a float, so
+    that an absurd h can be refused before it is counted out)."""
+    return float(max(1, math.ceil(h / SUBSTEP - 1e-9))) if h < 1e15 else h / SUBSTEP
 
 
 def _body_substep(v: float, x: float, Fx: float, dt: float, p: QuarterCarParams) -> tuple[float, float]:
@@ -204,7 +219,7 @@ class QuarterCar(Model):
 
     @classmethod
     def from_values(cls, values):
-        return cls(QuarterCarParams.from_values(values), require_range("v0", values["v0"], 0.0, None),
+        return cls(QuarterCarParams.from_values(values), require_range("v0", values["v0"], 0.0, V0_MAX),
                    require_range("slip0", values["slip0"], 0.0, 1.0))
 
     def initial(self, u):
@@ -235,6 +250,9 @@ class QuarterCar(Model):
         Fz = normal_load(body_acceleration(u["Fx"], x[1], self.car), self.car)
         s = step(CarState(x[1], x[2], x[0]), u["Fx"], u["Tb"], Fz, h, self.car)
         return [s.x, s.v, s.omega]
+
+    def substeps(self, h):
+        return substep_count(h)
 
     def events(self):
         """The wheel locks where omega falls to 0 and the brake holds it; it turns again where the tire

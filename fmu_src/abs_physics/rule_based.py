@@ -43,7 +43,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, fields, replace
 
-from .controller import Sampled
+from .controller import Sampled, require_sample_period
 from .errors import ParameterError, require_range
 
 BUILD, HOLD1, DUMP, HOLD2, FAST, HOLD3, SLOW = range(7)
@@ -63,12 +63,13 @@ class RuleParams:
     R: float
 
     def validated(self) -> "RuleParams":
-        require_range("Ts", self.Ts, 0.0, None, lo_open=True)
+        require_sample_period(self.Ts)
         require_range("a_minus", self.a_minus, 0.0, None, lo_open=True)
         require_range("a_plus", self.a_plus, 0.0, None, lo_open=True)
-        if self.A_plus <= self.a_plus:
+        if not (math.isfinite(self.A_plus) and self.A_plus > self.a_plus):  # NaN fails every comparison
             raise ParameterError("A_plus", self.A_plus, f"(a_plus, inf) = ({self.a_plus:g}, inf)",
-                                 "thresholds out of order: +A must exceed +a")
+                                 "thresholds out of order: +A must exceed +a" if math.isfinite(self.A_plus)
+                                 else "not a finite number")
         require_range("slip_1", self.slip_1, 0.0, 1.0, lo_open=True, hi_open=True)
         require_range("a_ref", self.a_ref, 0.0, None, lo_open=True)
         require_range("tau_f", self.tau_f, 0.0, None)

@@ -29,7 +29,7 @@ from dataclasses import dataclass, fields
 import numpy as np
 
 from . import modulation
-from .controller import Sampled
+from .controller import Sampled, require_sample_period
 from .errors import require_range
 from .lugre import LuGreParams, stribeck
 from .lugre_steady import believed_peak_table
@@ -60,8 +60,9 @@ class SMCParams:
     def validated(self) -> "SMCParams":
         for name in ("Ka", "rho1", "rho2", "Ca", "sigma_omega"):
             require_range(name, getattr(self, name), 0.0, None)
-        for name in ("phi1", "phi2", "Pb_max", "Kb", "Ts", "M", "J", "R", "G", "delta"):
+        for name in ("phi1", "phi2", "Pb_max", "Kb", "M", "J", "R", "G", "delta"):
             require_range(name, getattr(self, name), 0.0, None, lo_open=True)
+        require_sample_period(self.Ts)
         self.lugre.validated()
         return self
 

@@ -19,7 +19,12 @@ stepped exactly (``step`` over each stretch between sample instants).
 
 from __future__ import annotations
 
+import math
+
 from pythonfmu import DefaultExperiment
+
+from abs_physics.errors import ParameterError
+from abs_physics.model import MAX_SUBSTEPS
 
 from .model_slave import ModelSlave
 from .slave import Var
@@ -81,8 +86,8 @@ class SampledController(ModelSlave):
         self.n = 0  # index of the next sample not yet committed
         super().__init__(**kwargs)
 
-    def setup_experiment(self, start_time, stop_time=None, tolerance=None):
-        super().setup_experiment(start_time, stop_time, tolerance)
+    def start_experiment(self, start_time):
+        super().start_experiment(start_time)
         self.start = self._time
 
     def initialize_state(self, model):
@@ -101,19 +106,33 @@ class SampledController(ModelSlave):
             d = model.sample(self._next_sample(model), x, self.inputs(), d)
         return x, d
 
+    def work(self, model, t, h):
+        """The samples that fall in [t, t + h] (and the continuous steps between them)."""
+        Ts = model.sample_period
+        samples = max(0.0, math.floor((t + h - self._next_sample(model)) / Ts) + 1.0)
+        return samples + model.substeps(h), Ts
+
     def advance(self, model, t, h):
+        # on locals, committed at the end: a step refused half-way changes nothing
         end, time, u = t + h, t, self.inputs()
-        while True:
-            if self._due(model, time):
-                self._d = model.sample(self._next_sample(model), self._x, u, self._d)
-                self.n += 1
+        x, d, n = self._x, self._d, self.n
+        Ts = model.sample_period
+        for _ in range(2 * MAX_SUBSTEPS + 2):  # a guard behind work(): never loop without end
+            next_sample = self.start + n * Ts
+            if next_sample <= time + 1e-9 * Ts:  # _due
+                d = model.sample(next_sample, x, u, d)
+                n += 1
                 continue
-            segment_end = min(end, self._next_sample(model))
+            segment_end = min(end, next_sample)
             if segment_end > time:
-                self._x = list(model.step(time, segment_end - time, self._x, u, self._d))
+                x = list(model.step(time, segment_end - time, x, u, d))
                 time = segment_end
             if time >= end - 1e-12 * max(1.0, abs(end)):
                 break
+        else:
+            raise ParameterError("communicationStepSize", h, f"(0, {MAX_SUBSTEPS * Ts:g}] s here",
+                                 f"more than {MAX_SUBSTEPS} samples of {Ts:g} s in one fmi2DoStep")
+        self._x, self._d, self.n = x, d, n
         self._time = end
         self._outputs = None
 

@@ -54,9 +54,15 @@ class ModelSlave(AbsSlave):
     def build_model(self, values):
         return self.PHYSICS.from_values(values)
 
-    def setup_experiment(self, start_time, stop_time=None, tolerance=None):
-        self._time = float(start_time)
+    def start_experiment(self, start_time):
+        self._time = start_time
         self._outputs = None
+
+    def communication_point(self):
+        return self._time
+
+    def work(self, model, t, h):
+        return model.substeps(h), h / max(1.0, model.substeps(h))
 
     def initialize_state(self, model):
         u = self.inputs()

@@ -37,12 +37,17 @@ from pythonfmu import Boolean, Fmi2Causality, Fmi2Slave, Fmi2Variability, Intege
 from pythonfmu.enums import Fmi2Status
 
 from abs_physics.errors import ParameterError, require_choice, require_range
+from abs_physics.model import MAX_SUBSTEPS
 from abs_physics.presets import apply_preset
 
 from . import __version__
 
 #: one reference to the globals of every execution of a model file (see AbsSlave.__init_subclass__)
 _MODEL_FILE_GLOBALS: list[dict] = []
+
+#: how far a communication point may be from where the previous step ended, relative to
+#: max(1, |t|): host rounding (t0 + n h, nanosecond grids), not a skipped or repeated step
+STEP_TIME_TOLERANCE = 1e-9
 
 _TYPES = {"Real": Real, "Integer": Integer, "Boolean": Boolean, "String": String}
 _KINDS = ("input", "output", "parameter", "local")
@@ -226,17 +231,65 @@ class AbsSlave(Fmi2Slave):
         except Exception as err:
             self._report(err)
 
+    def setup_experiment(self, start_time, stop_time=None, tolerance=None):
+        """Refuse a start time, stop time or tolerance no experiment can have; keep the previous ones."""
+        try:
+            start = require_range("startTime", start_time, 0.0, None)
+            if stop_time is not None:
+                require_range("stopTime", stop_time, start, None, why="at least startTime")
+            if tolerance is not None:
+                require_range("tolerance", tolerance, 0.0, None, lo_open=True)
+        except ParameterError as err:
+            self._error(f"fmi2SetupExperiment refused: {err}")
+            return
+        self.start_experiment(start)
+
+    def start_experiment(self, start_time: float) -> None:
+        """Hook: the experiment starts at ``start_time`` (checked: finite, >= 0)."""
+
+    def communication_point(self) -> float | None:
+        """Hook: the currentCommunicationPoint the next doStep must have (None: any)."""
+        return None
+
+    def work(self, model, t: float, h: float) -> tuple[float, float]:
+        """Hook: (internal iterations ``advance(model, t, h)`` takes, the time each covers [s])."""
+        return 1.0, h
+
     def do_step(self, current_time: float, step_size: float) -> bool:
         try:
-            require_range("communicationStepSize", step_size, 0.0, None, lo_open=True)
+            self._check_step(current_time, step_size)
             model = self._built_model()
             if not self._initialised:
                 raise ParameterError("state", "not initialised", "exitInitializationMode to succeed first")
+            self._check_time(current_time)
+            self._check_work(model, current_time, step_size)
             self.advance(model, current_time, step_size)
             return True
         except Exception as err:
             self._report(err)
             return False
+
+    def _check_step(self, t: float, h: float) -> None:
+        """A communication point and step size a step can take: finite, t >= 0, h > 0, t where the last step
+        ended (within a rounding tolerance). A refused step changes nothing."""
+        t = require_range("currentCommunicationPoint", t, 0.0, None)
+        h = require_range("communicationStepSize", h, 0.0, None, lo_open=True)
+        require_range("currentCommunicationPoint + communicationStepSize", t + h, None, None)
+
+    def _check_time(self, t: float) -> None:
+        expected = self.communication_point()
+        if expected is not None:
+            tol = STEP_TIME_TOLERANCE * max(1.0, abs(t), abs(expected))
+            if abs(t - expected) > tol:
+                raise ParameterError("currentCommunicationPoint", t, f"{expected:.17g} within {tol:.3g}",
+                                     problem="is not where the previous step ended (or startTime)")
+
+    def _check_work(self, model, t: float, h: float) -> None:
+        count, each = self.work(model, t, h)
+        if not count <= MAX_SUBSTEPS:
+            raise ParameterError("communicationStepSize", h, f"(0, {MAX_SUBSTEPS * each:g}] s here",
+                                 f"it needs {count:.3g} internal steps of {each:g} s: at most "
+                                 f"{MAX_SUBSTEPS} per fmi2DoStep")
 
     def _get_fmu_state(self) -> dict:
         inputs = {v.name: getattr(self, v.name) for v in self.VARIABLES if v.kind == "input"}

@@ -194,7 +194,7 @@ def test_instances_are_reset_between_runs(built_fmus):
     ("road", {"interpolation": 2}, "interpolation = 2 is not a known value"),
     ("actuator", {"valve": 3}, "valve = 3 is not a known value: allowed one of -2, -1, 0, 1, 2"),
     ("car", {"slip0": 1.5}, "slip0 = 1.5 is out of range: allowed [0, 1]"),
-    ("car", {"v0": -1.0}, "v0 = -1 is out of range: allowed [0, inf)"),
+    ("car", {"v0": -1.0}, "v0 = -1 is out of range: allowed [0, 100]"),
 ])
 def test_the_reference_refuses_what_the_fmu_refuses(built_fmus, component, values, message):
     """Reference(system).run() from Python checks every parameter through the model object, as the FMU

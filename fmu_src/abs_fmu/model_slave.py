@@ -62,7 +62,8 @@ class ModelSlave(AbsSlave):
         return self._time
 
     def work(self, model, t, h):
-        return model.substeps(h), h / max(1.0, model.substeps(h))
+        n = model.substeps(h)
+        return n, h / max(1.0, n)
 
     def initialize_state(self, model):
         u = self.inputs()

@@ -17,6 +17,10 @@ needs), ``initialize_state``, ``advance`` (one communication step) and
   the variable, its value and the allowed range. The FMU's binary (the shim in
   ``shim/``) then returns fmi2Error from that FMI call. No Python exception
   escapes: pythonfmu would turn it into fmi2Fatal;
+* time arguments no step can have are refused the same way, and change nothing: a startTime
+  that is not finite and >= 0, a doStep whose t is not finite, >= 0 and where the previous step
+  ended, whose h is not finite and > 0, or that would take more than MAX_SUBSTEPS internal
+  steps (``work``: sub-steps, samples), so that no argument can hang the host;
 * the FMU state (for fmi2Get/SetFMUstate and serialisation) is the parameter and
   input values plus the model's internal state, as plain JSON-able data.
 

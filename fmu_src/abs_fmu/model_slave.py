@@ -17,6 +17,8 @@ from __future__ import annotations
 
 import dataclasses
 
+from abs_physics.errors import require_range
+
 from .slave import AbsSlave
 
 
@@ -104,7 +106,10 @@ class ModelSlave(AbsSlave):
         return {"x": None if self._x is None else [float(v) for v in self._x], "d": d, "time": self._time}
 
     def load_state(self, state):
-        self._x, self._time = state["x"], float(state["time"])
+        x = state["x"]
+        if x is not None:  # a state with NaN or inf in it is not one the model can be in
+            x = [require_range(f"state x[{i}]", value) for i, value in enumerate(x)]
+        self._x, self._time = x, require_range("state time", state["time"])
         d = state["d"]
         if d is not None and self._initialised:
             template = self._built_model().initial_discrete(self.inputs())

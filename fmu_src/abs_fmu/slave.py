@@ -301,16 +301,40 @@ class AbsSlave(Fmi2Slave):
                               "initialised": self._initialised, "internal": self.save_state()})
 
     def _set_fmu_state(self, state: dict) -> None:
+        """Take a state that this model's _get_fmu_state made, or refuse it and stay as it was."""
+        before = self._get_fmu_state()
         try:
-            state = copy.deepcopy(state)
-            self._raw = state["raw"]
-            for name, value in state["inputs"].items():
-                setattr(self, name, value)
-            self._initialised = state["initialised"]
-            self._model = None
-            self.load_state(state["internal"])
+            self._apply_state(self._checked_state(state))
+            if self._initialised:
+                self._built_model()  # the state's parameters must make the model
         except Exception as err:
-            self._report(err)
+            self._apply_state(before)
+            problem = str(err) if isinstance(err, ParameterError) else f"{type(err).__name__}: {err}"
+            self._error(f"fmi2SetFMUstate refused, the instance is unchanged: {problem}")
+
+    def _checked_state(self, state) -> dict:
+        """A copy of ``state`` if it is one of this model's: the same keys, parameters and inputs, finite
+        Real inputs within their ranges (a state from another model or a corrupted one is refused)."""
+        if not isinstance(state, dict) or set(state) != {"raw", "inputs", "initialised", "internal"}:
+            raise ParameterError("FMU state", "?", "a state saved by this model")
+        state = copy.deepcopy(state)
+        inputs = {v.name: v for v in self.VARIABLES if v.kind == "input"}
+        if set(state["raw"]) != set(self._raw) or set(state["inputs"]) != set(inputs):
+            raise ParameterError("FMU state", "?", "a state saved by this model",
+                                 problem="is another model's (its parameters or inputs differ)")
+        for name, value in state["inputs"].items():
+            var = inputs[name]
+            if var.type == "Real":
+                require_range(f"{name} in the FMU state", value, var.lo, var.hi, lo_open=var.lo_open)
+        return state
+
+    def _apply_state(self, state: dict) -> None:
+        self._raw = dict(state["raw"])
+        for name, value in state["inputs"].items():
+            setattr(self, name, value)
+        self._initialised = state["initialised"]
+        self._model = None
+        self.load_state(state["internal"])
 
     # -------------------------------------------------------------- logging
     def _error(self, message: str) -> None:

@@ -274,8 +274,8 @@ class AbsSlave(Fmi2Slave):
             return False
 
     def _check_step(self, t: float, h: float) -> None:
-        """A communication point and step size a step can take: finite, t >= 0, h > 0, t where the last step
-        ended (within a rounding tolerance). A refused step changes nothing."""
+        """A communication point and step size a step can take: finite, t >= 0, h > 0, t + h finite
+        (where t must be is _check_time's). A refused step changes nothing."""
         t = require_range("currentCommunicationPoint", t, 0.0, None)
         h = require_range("communicationStepSize", h, 0.0, None, lo_open=True)
         require_range("currentCommunicationPoint + communicationStepSize", t + h, None, None)

@@ -232,12 +232,17 @@ class QuarterCar(Model):
         return x[2] == 0.0 and not wheel_turns(0.0, *self.torques(x, u))
 
     def outputs(self, t, x, u, d=None):
+        ax, Fz = self._acceleration_and_load(x, u)
+        return {"x": x[0], "v": x[1], "omega": max(x[2], 0.0), "ax": ax, "Fz": Fz}
+
+    def _acceleration_and_load(self, x, u) -> tuple[float, float]:
+        """(a_x, F_z) at this state and tire force: eq. 4.2 and the load transfer of eq. 4.8, once."""
         ax = body_acceleration(u["Fx"], x[1], self.car)
-        return {"x": x[0], "v": x[1], "omega": max(x[2], 0.0), "ax": ax, "Fz": normal_load(ax, self.car)}
+        return ax, normal_load(ax, self.car)
 
     def torques(self, x, u) -> tuple[float, float]:
         """(tire torque -R F_x, resisting torque T_b + M_roll) on the wheel, M_roll at this speed and load."""
-        Fz = normal_load(body_acceleration(u["Fx"], x[1], self.car), self.car)
+        _, Fz = self._acceleration_and_load(x, u)
         return -self.car.R * u["Fx"], u["Tb"] + rolling_moment(x[1], Fz, self.car)
 
     def derivatives(self, t, x, u, d=None):
@@ -247,7 +252,7 @@ class QuarterCar(Model):
         return [x[1], dv, domega]
 
     def step(self, t, h, x, u, d=None):
-        Fz = normal_load(body_acceleration(u["Fx"], x[1], self.car), self.car)
+        _, Fz = self._acceleration_and_load(x, u)
         s = step(CarState(x[1], x[2], x[0]), u["Fx"], u["Tb"], Fz, h, self.car)
         return [s.x, s.v, s.omega]
 

@@ -53,7 +53,7 @@ FMU_SRC = Path(abs_physics.__file__).resolve().parents[1]
 REPO_ROOT = FMU_SRC.parent
 DEFAULT_DEST = REPO_ROOT / "dist"
 SHARED_PACKAGES = ("abs_physics", "abs_fmu")
-SHIM_SOURCE = FMU_SRC / "abs_fmu" / "shim" / "fmi2_shim.c"
+SHIM_DIR = FMU_SRC / "abs_fmu" / "shim"  # every .c in it is one part of the FMU binary (shim.h says which)
 PLATFORM = "linux64"
 _ZIP_TIME = (1980, 1, 1, 0, 0, 0)
 
@@ -81,7 +81,7 @@ def _source_files(model: str, src: Path = FMU_SRC) -> list[Path]:
     files = [p for p in (src / model).rglob("*") if p.is_file() and "__pycache__" not in p.parts]
     for package in SHARED_PACKAGES:
         files += [p for p in (FMU_SRC / package).rglob("*")
-                  if p.is_file() and "__pycache__" not in p.parts and p.suffix in (".py", ".c", ".md")]
+                  if p.is_file() and "__pycache__" not in p.parts and p.suffix in (".py", ".c", ".h", ".md")]
     here = Path(__file__).resolve().parent
     files += [p for p in here.glob("*.py")]  # the build layer: what makes an FMU out of its sources
     return sorted(set(files))
@@ -193,10 +193,10 @@ def compile_shim(out: Path) -> None:
 
     cc = os.environ.get("CC") or shutil.which("gcc") or shutil.which("cc")
     if not cc:
-        raise BuildError("no C compiler (gcc) found: the FMU binaries are compiled from " + str(SHIM_SOURCE))
+        raise BuildError(f"no C compiler (gcc) found: the FMU binaries are compiled from {SHIM_DIR}/*.c")
     headers = Path(fmpy.__file__).parent / "c-code"
     cmd = [cc, "-shared", "-fPIC", "-O2", "-std=c11", "-Wall", "-Wextra", f"-I{headers}",
-           str(SHIM_SOURCE), "-o", str(out), "-ldl"]
+           *map(str, sorted(SHIM_DIR.glob("*.c"))), "-o", str(out), "-ldl", "-lpthread"]
     done = subprocess.run(cmd, capture_output=True, text=True)
     if done.returncode != 0:
         raise BuildError(f"compiling the FMU shim failed:\n{done.stderr.strip()}")

@@ -27,235 +27,12 @@
  * Built by abs_cosim.build with gcc against the FMI 2.0 headers FMPy ships.
  */
 
-#define _GNU_SOURCE
-#include <dlfcn.h>
-#include <pthread.h>
+#include "shim.h"
+
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
-#include <wchar.h>
-
-#include "fmi2Functions.h"
-
-/* The shim loads once per process, whichever thread instantiates first. */
-static pthread_mutex_t load_lock = PTHREAD_MUTEX_INITIALIZER;
-
-/* ----------------------------------------------------------------- python */
-
-#define ENVIRONMENT_FILE "resources/python-environment.txt"
-
-/* Copy the value of "key=value" in the environment file into out. */
-static int environment_value(const char *file, const char *key, char *out, size_t out_size)
-{
-    FILE *f = fopen(file, "r");
-    char line[4096];
-    size_t key_len = strlen(key);
-    int found = 0;
-
-    if (f == NULL)
-        return 0;
-    while (!found && fgets(line, sizeof(line), f) != NULL) {
-        if (strncmp(line, key, key_len) == 0 && line[key_len] == '=') {
-            line[strcspn(line, "\r\n")] = '\0';
-            snprintf(out, out_size, "%s", line + key_len + 1);
-            found = out[0] != '\0';
-        }
-    }
-    fclose(f);
-    return found;
-}
-
-/* Make sure an initialised Python runs in this process before pythonfmu's
- * library loads. fmu_root is the FMU's unpacked folder.
- *
- * A host that runs Python (FMPy, libcosimpy) already exports the C API
- * globally: pythonfmu uses that interpreter and nothing is done here. Otherwise
- * the recorded libpython is loaded with RTLD_GLOBAL -- the extension modules
- * Python imports are not linked to libpython and resolve its symbols in the
- * global scope -- and initialised the way `executable` would start: its
- * pyvenv.cfg and site-packages, not whatever `python3` comes first on PATH.
- * PYTHON* environment variables and the user site are ignored so that the
- * environment is the recorded one. The interpreter is never finalised:
- * CPython with numpy cannot be initialised twice in one process. */
-static int load_python(const char *fmu_root, char *why, size_t why_size)
-{
-    typedef int is_initialized_t(void);
-    typedef wchar_t *decode_locale_t(const char *, size_t *);
-    typedef void set_program_name_t(const wchar_t *);
-    typedef void initialize_ex_t(int);
-    typedef void *save_thread_t(void);
-    char file[4200], libpython[4096], executable[4096];
-    is_initialized_t *is_initialized;
-    decode_locale_t *decode_locale;
-    set_program_name_t *set_program_name;
-    initialize_ex_t *initialize_ex;
-    save_thread_t *save_thread;
-    wchar_t *program;
-    int *flag;
-    void *lib;
-
-    *(void **)&is_initialized = dlsym(RTLD_DEFAULT, "Py_IsInitialized");
-    if (is_initialized != NULL && is_initialized())
-        return 1;
-
-    snprintf(file, sizeof(file), "%s/%s", fmu_root, ENVIRONMENT_FILE);
-    if (!environment_value(file, "libpython", libpython, sizeof(libpython)) ||
-        !environment_value(file, "executable", executable, sizeof(executable))) {
-        snprintf(why, why_size, "this process runs no Python and %s does not name the Python "
-                 "environment to use (libpython=, executable=): rebuild the FMU with build_fmu.py", file);
-        return 0;
-    }
-    if (access(executable, X_OK) != 0) {
-        snprintf(why, why_size, "the Python environment this FMU was built with is missing: %s "
-                 "(recorded in %s); rebuild the FMU with build_fmu.py in an environment of this "
-                 "machine, or load it from a Python process", executable, file);
-        return 0;
-    }
-    lib = dlopen(libpython, RTLD_NOW | RTLD_GLOBAL);
-    if (lib == NULL) {
-        snprintf(why, why_size, "cannot load the Python library recorded in %s: %s", file, dlerror());
-        return 0;
-    }
-    *(void **)&is_initialized = dlsym(lib, "Py_IsInitialized");
-    *(void **)&decode_locale = dlsym(lib, "Py_DecodeLocale");
-    *(void **)&set_program_name = dlsym(lib, "Py_SetProgramName");
-    *(void **)&initialize_ex = dlsym(lib, "Py_InitializeEx");
-    *(void **)&save_thread = dlsym(lib, "PyEval_SaveThread");
-    if (!is_initialized || !decode_locale || !set_program_name || !initialize_ex || !save_thread) {
-        snprintf(why, why_size, "%s lacks the Python C API this FMU uses (Py_SetProgramName: Python 3.8 "
-                 "to 3.12)", libpython);
-        return 0;
-    }
-    if (is_initialized())
-        return 1;
-    if ((program = decode_locale(executable, NULL)) == NULL) {
-        snprintf(why, why_size, "cannot decode the Python executable's path %s", executable);
-        return 0;
-    }
-    if ((flag = (int *)dlsym(lib, "Py_IgnoreEnvironmentFlag")) != NULL)
-        *flag = 1;
-    if ((flag = (int *)dlsym(lib, "Py_NoUserSiteDirectory")) != NULL)
-        *flag = 1;
-    set_program_name(program); /* kept: Python holds on to it */
-    initialize_ex(0);          /* 0: the host keeps its signal handlers */
-    save_thread();             /* release the GIL; pythonfmu takes it per call */
-    return 1;
-}
-
-/* ------------------------------------------------------------------ inner */
-
-#define INNER_FUNCTIONS(X)                                                    \
-    X(Instantiate) X(FreeInstance) X(SetDebugLogging) X(SetupExperiment)     \
-    X(EnterInitializationMode) X(ExitInitializationMode) X(Terminate)        \
-    X(Reset) X(GetReal) X(GetInteger) X(GetBoolean) X(GetString)             \
-    X(SetReal) X(SetInteger) X(SetBoolean) X(SetString) X(GetFMUstate)       \
-    X(SetFMUstate) X(FreeFMUstate) X(SerializedFMUstateSize)                 \
-    X(SerializeFMUstate) X(DeSerializeFMUstate) X(GetDirectionalDerivative)  \
-    X(SetRealInputDerivatives) X(GetRealOutputDerivatives) X(DoStep)         \
-    X(CancelStep) X(GetStatus) X(GetRealStatus) X(GetIntegerStatus)          \
-    X(GetBooleanStatus) X(GetStringStatus)
-
-static struct {
-#define DECLARE(name) fmi2##name##TYPE *name;
-    INNER_FUNCTIONS(DECLARE)
-#undef DECLARE
-} inner;
-
-static void *inner_library = NULL;
-
-/* pythonfmu 0.7.0's __attribute__((destructor)) onLibraryUnload() resets its
- * static std::shared_ptr<PyState>. If the library is still loaded at exit()
- * -- always the case for the first copy (its STB_GNU_UNIQUE symbols make it
- * NODELETE) and, without this handler, for every copy -- that shared_ptr was
- * already destroyed by the C++ static destructors (__cxa_atexit), so the reset
- * decrements a freed control block: heap corruption ("corrupted double-linked
- * list"). Registered with atexit() after the dlopen, this handler runs before
- * those destructors (at exit, or when this library is dlclosed): it releases
- * the PyState while the shared_ptr is alive, then unloads the library. */
-static void unload_inner(void)
-{
-    void (*finalize)(void);
-
-    if (inner_library == NULL)
-        return;
-    *(void **)&finalize = dlsym(inner_library, "finalizePythonInterpreter");
-    if (finalize != NULL)
-        finalize();
-    dlclose(inner_library);
-    inner_library = NULL;
-    memset(&inner, 0, sizeof(inner));
-}
-
-/* Load Python if needed, then <dir of this library>/<this library's stem>-pythonfmu.so, once. */
-static int load_inner_locked(char *why, size_t why_size)
-{
-    Dl_info info;
-    char path[4096], root[4096];
-    const char *dot;
-    char *slash;
-    size_t stem;
-    int up;
-
-    if (inner_library != NULL)
-        return 1;
-    if (dladdr((void *)&load_inner_locked, &info) == 0 || info.dli_fname == NULL) {
-        snprintf(why, why_size, "cannot locate the FMU binary (dladdr failed)");
-        return 0;
-    }
-    dot = strrchr(info.dli_fname, '.');
-    stem = dot ? (size_t)(dot - info.dli_fname) : strlen(info.dli_fname);
-    if (stem + sizeof("-pythonfmu.so") > sizeof(path)) {
-        snprintf(why, why_size, "FMU path too long");
-        return 0;
-    }
-    memcpy(path, info.dli_fname, stem);
-    strcpy(path + stem, "-pythonfmu.so");
-
-    /* The FMU's root: this library is <root>/binaries/<platform>/<model>.so. */
-    snprintf(root, sizeof(root), "%s", info.dli_fname);
-    for (up = 0; up < 3; up++) {
-        if ((slash = strrchr(root, '/')) == NULL)
-            break;
-        *slash = '\0';
-    }
-    if (up < 3) /* loaded by a relative path: binaries/<platform>/<model>.so */
-        snprintf(root, sizeof(root), ".");
-    if (!load_python(root, why, why_size))
-        return 0;
-
-    inner_library = dlopen(path, RTLD_NOW | RTLD_LOCAL);
-    if (inner_library == NULL) {
-        snprintf(why, why_size, "cannot load %s: %s", path, dlerror());
-        return 0;
-    }
-#define RESOLVE(name)                                                         \
-    inner.name = (fmi2##name##TYPE *)dlsym(inner_library, "fmi2" #name);     \
-    if (inner.name == NULL) {                                                 \
-        snprintf(why, why_size, "%s lacks fmi2" #name, path);                 \
-        unload_inner();                                                       \
-        return 0;                                                             \
-    }
-    INNER_FUNCTIONS(RESOLVE)
-#undef RESOLVE
-    if (atexit(unload_inner) != 0) {
-        snprintf(why, why_size, "cannot register the unload handler");
-        unload_inner();
-        return 0;
-    }
-    return 1;
-}
-
-static int load_inner(char *why, size_t why_size)
-{
-    int ok;
-
-    pthread_mutex_lock(&load_lock);
-    ok = load_inner_locked(why, why_size);
-    pthread_mutex_unlock(&load_lock);
-    return ok;
-}
 
 /* --------------------------------------------------------------- instance */
 
@@ -305,6 +82,20 @@ static fmi2Status settle(Shim *s, fmi2Status status)
 #define SHIM(c) Shim *s = (Shim *)(c); if (s == NULL) return fmi2Error; s->error_logged = 0
 #define FORWARD(call) return settle(s, inner.call)
 
+/* pythonfmu's component for s: made here and given back in release_inner, the two places that own
+ * pythonfmu's lifetime. pythonfmu always logs to us; we decide what reaches the importer. */
+static fmi2Component create_inner(Shim *s, fmi2String instanceName, fmi2Type fmuType, fmi2String fmuGUID,
+                                  fmi2String fmuResourceLocation, fmi2Boolean visible)
+{
+    return inner.Instantiate(instanceName, fmuType, fmuGUID, fmuResourceLocation, &s->mine, visible, fmi2True);
+}
+
+static void release_inner(Shim *s)
+{
+    inner.FreeInstance(s->inner);
+    s->inner = NULL;
+}
+
 /* ------------------------------------------------------------ FMI 2.0 API */
 
 const char *fmi2GetTypesPlatform(void) { return fmi2TypesPlatform; }
@@ -333,12 +124,10 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     s->mine.logger = shim_logger;
     s->mine.componentEnvironment = s;
     s->logging_on = loggingOn;
-    /* pythonfmu always logs to us; we decide what reaches the importer. */
-    s->inner = inner.Instantiate(instanceName, fmuType, fmuGUID, fmuResourceLocation, &s->mine, visible,
-                                 fmi2True);
+    s->inner = create_inner(s, instanceName, fmuType, fmuGUID, fmuResourceLocation, visible);
     if (s->inner == NULL || s->error_logged) {
         if (s->inner != NULL)
-            inner.FreeInstance(s->inner);
+            release_inner(s);
         free(s);
         return NULL;
     }
@@ -350,7 +139,7 @@ void fmi2FreeInstance(fmi2Component c)
     Shim *s = (Shim *)c;
     if (s == NULL)
         return;
-    inner.FreeInstance(s->inner);
+    release_inner(s);
     free(s);
 }
 

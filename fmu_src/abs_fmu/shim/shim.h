@@ -1,0 +1,39 @@
+/*
+ * shim.h - what the parts of the FMU binary share (see fmi2_shim.c for what the shim is).
+ *
+ *   python_loader.c  loads Python (when the host runs none) and pythonfmu's library: `inner`
+ *   fmi2_shim.c      the FMI 2.0 functions importers call
+ */
+#ifndef ABS_SHIM_H
+#define ABS_SHIM_H
+
+#define _GNU_SOURCE
+#include <stddef.h>
+
+#include "fmi2Functions.h"
+
+/* pythonfmu's FMI functions, resolved from <model>-pythonfmu.so by load_inner. */
+#define INNER_FUNCTIONS(X)                                                    \
+    X(Instantiate) X(FreeInstance) X(SetDebugLogging) X(SetupExperiment)     \
+    X(EnterInitializationMode) X(ExitInitializationMode) X(Terminate)        \
+    X(Reset) X(GetReal) X(GetInteger) X(GetBoolean) X(GetString)             \
+    X(SetReal) X(SetInteger) X(SetBoolean) X(SetString) X(GetFMUstate)       \
+    X(SetFMUstate) X(FreeFMUstate) X(SerializedFMUstateSize)                 \
+    X(SerializeFMUstate) X(DeSerializeFMUstate) X(GetDirectionalDerivative)  \
+    X(SetRealInputDerivatives) X(GetRealOutputDerivatives) X(DoStep)         \
+    X(CancelStep) X(GetStatus) X(GetRealStatus) X(GetIntegerStatus)          \
+    X(GetBooleanStatus) X(GetStringStatus)
+
+typedef struct {
+#define DECLARE(name) fmi2##name##TYPE *name;
+    INNER_FUNCTIONS(DECLARE)
+#undef DECLARE
+} InnerFunctions;
+
+extern InnerFunctions inner;
+
+/* Load Python if needed and pythonfmu's library, once per process (thread-safe). On failure returns 0
+ * with the reason in why. */
+int load_inner(char *why, size_t why_size);
+
+#endif

@@ -187,8 +187,9 @@ def load_slave_class(model: str, src: Path = FMU_SRC):
     return getattr(module, model)
 
 
-def compile_shim(out: Path) -> None:
-    """Compile the FMI shim into ``out`` with gcc and FMPy's FMI 2.0 headers."""
+def compile_shim(out: Path, model: str, guid: str) -> None:
+    """Compile the FMI shim into ``out`` with gcc and FMPy's FMI 2.0 headers, for the FMU ``model`` whose
+    modelDescription has ``guid``: the binary knows which FMU it is (MODEL_IDENTIFIER, MODEL_GUID)."""
     import fmpy
 
     cc = os.environ.get("CC") or shutil.which("gcc") or shutil.which("cc")
@@ -196,6 +197,7 @@ def compile_shim(out: Path) -> None:
         raise BuildError(f"no C compiler (gcc) found: the FMU binaries are compiled from {SHIM_DIR}/*.c")
     headers = Path(fmpy.__file__).parent / "c-code"
     cmd = [cc, "-shared", "-fPIC", "-O2", "-std=c11", "-Wall", "-Wextra", f"-I{headers}",
+           f'-DMODEL_IDENTIFIER="{model}"', f'-DMODEL_GUID="{guid}"',
            *map(str, sorted(SHIM_DIR.glob("*.c"))), "-o", str(out), "-ldl", "-lpthread"]
     done = subprocess.run(cmd, capture_output=True, text=True)
     if done.returncode != 0:
@@ -288,12 +290,13 @@ def build_model(model: str, dest: Path = DEFAULT_DEST, force: bool = False, src:
         raw = FmuBuilder.build_FMU(src / model / f"{model}.py", dest=tmp,
                                    project_files=[FMU_SRC / p for p in SHARED_PACKAGES])
         shim = tmp / "shim.so"
-        compile_shim(shim)
+        guid = model_description.guid_for(digest)
+        compile_shim(shim, model, guid)
         with zipfile.ZipFile(raw) as z:
             entries = {n: z.read(n) for n in z.namelist()
                        if not n.startswith("binaries/") and n != "modelDescription.xml"}
             xml = model_description.complete(
-                z.read("modelDescription.xml"), slave.VARIABLES, guid=model_description.guid_for(digest),
+                z.read("modelDescription.xml"), slave.VARIABLES, guid=guid,
                 generation_tool=f"abs-cosim {__version__} (PythonFMU {pythonfmu_version})",
                 description=getattr(slave, "description", None))
         entries["modelDescription.xml"] = xml

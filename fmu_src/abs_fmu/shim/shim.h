@@ -12,6 +12,11 @@
 
 #include "fmi2Functions.h"
 
+/* Which FMU this binary is: the builder passes both (-D), from the modelDescription it writes. */
+#ifndef MODEL_IDENTIFIER
+#error "compile with -DMODEL_IDENTIFIER=\"<model>\" -DMODEL_GUID=\"{...}\" (abs_cosim.build does)"
+#endif
+
 /* pythonfmu's FMI functions, resolved from <model>-pythonfmu.so by load_inner. */
 #define INNER_FUNCTIONS(X)                                                    \
     X(Instantiate) X(FreeInstance) X(SetDebugLogging) X(SetupExperiment)     \

@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
-import pytest
+import numpy_cpu  # noqa: F401  (first: numpy without its CPU-dependent AVX-512 paths)
 
-from abs_cosim.build.builder import DEFAULT_DEST, build_all
-from abs_cosim.fmi.fmu import Fmu
-from abs_physics.registry import MODELS, by_role
+import pytest  # noqa: E402
+
+from abs_cosim.build.builder import DEFAULT_DEST, build_all  # noqa: E402
+from abs_cosim.fmi.fmu import Fmu  # noqa: E402
+from abs_physics.registry import MODELS, by_role  # noqa: E402
 
 
 #: the tires with a steady braking curve of their physics (mu-slip's tires; the slip table's curve is its table)

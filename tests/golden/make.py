@@ -2,6 +2,8 @@
 
     python tests/golden/make.py [--force]      writes tests/golden/metrics.json
 
+numpy runs as in the tests, without its AVX-512 paths (tests/numpy_cpu.py says why).
+
 Records every shipped scenario co-simulated as shipped (metrics exactly, a SHA-256 of every recorded
 signal's float64 bytes and of the time grid), the demo's two comparisons (every row's metrics) and the
 reference engine's metrics on the scenarios where it is cheap. Regenerate only on purpose (``--force``)
@@ -10,19 +12,24 @@ and say why in the commit: a numpy/scipy upgrade that moves last digits, or a ch
 
 from __future__ import annotations
 
-import hashlib
-import json
-import platform
 import sys
 from pathlib import Path
 
-import numpy as np
-import scipy
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # tests/, for numpy_cpu
+import numpy_cpu  # noqa: E402,F401  (first: numpy without its CPU-dependent AVX-512 paths)
 
-from abs_cosim.system import scenario
-from abs_cosim.analysis.compare import compare
-from abs_cosim.apps.demo import RUNS
-from abs_cosim import simulate
+import hashlib  # noqa: E402
+import json  # noqa: E402
+import os  # noqa: E402
+import platform  # noqa: E402
+
+import numpy as np  # noqa: E402
+import scipy  # noqa: E402
+
+from abs_cosim.system import scenario  # noqa: E402
+from abs_cosim.analysis.compare import compare  # noqa: E402
+from abs_cosim.apps.demo import RUNS  # noqa: E402
+from abs_cosim import simulate  # noqa: E402
 
 OUT = Path(__file__).with_name("metrics.json")
 # The reference engine (Radau on the stiff LuGre models) takes 10-50 s on the distributed tire, the panic
@@ -47,8 +54,12 @@ def demo_rows(name: str, v0) -> dict:
 
 
 def golden() -> dict:
+    from numpy._core._multiarray_umath import __cpu_features__
+
     return {"environment": {"python": platform.python_version(), "numpy": np.__version__,
-                            "scipy": scipy.__version__},
+                            "scipy": scipy.__version__, "cpu": platform.processor() or platform.machine(),
+                            "numpy_disabled": os.environ["NPY_DISABLE_CPU_FEATURES"],
+                            "numpy_features": sorted(k for k, on in __cpu_features__.items() if on)},
             "cosim": {name: cosim(name) for name in scenario.available()},
             "reference": {name: simulate(name, engine="reference").metrics for name in REFERENCE},
             "demo": {name: demo_rows(name, v0) for name, v0 in DEMO}}

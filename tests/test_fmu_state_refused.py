@@ -19,6 +19,7 @@ from conftest import ALL_MODELS
 CHILD = r'''
 import json, sys
 from abs_cosim.fmi.fmu import Fmu, FmuError
+from abs_cosim.fmi.serialized_state import model_state, with_model_state
 
 path, other_path = sys.argv[1], sys.argv[2]
 fmu, other = Fmu(path), Fmu(other_path)
@@ -42,22 +43,23 @@ def run(inst, bad_state=None):
     return rows, refusal
 
 def corrupt(serialized, where):
-    state = json.loads(serialized)
+    state = json.loads(model_state(serialized))
     if where == "input":
         name = next(n for n, v in state["inputs"].items() if isinstance(v, float))
         state["inputs"][name] = float("nan")
     else:
         state["internal"]["x"][0] = float("nan")
-    return json.dumps(state).encode()
+    return with_model_state(serialized, json.dumps(state).encode())
 
 clean, _ = run(fmu.instantiate("clean"))
 donor = other.instantiate("donor")
 donor.initialize()
-foreign = donor.serialize_state(donor.get_state())
 probe = fmu.instantiate("probe")
 probe.initialize()
-own = probe.serialize_state(probe.get_state()).decode()
-state = json.loads(own)
+own = probe.serialize_state(probe.get_state())
+# the other model's state in this FMU's envelope: the shim passes it, the model must refuse it
+foreign = with_model_state(own, model_state(donor.serialize_state(donor.get_state())))
+state = json.loads(model_state(own))
 cases = {"another model's state": foreign}
 if any(isinstance(v, float) for v in state["inputs"].values()):
     cases["NaN in an input"] = corrupt(own, "input")

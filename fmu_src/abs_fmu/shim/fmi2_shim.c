@@ -81,6 +81,7 @@ static fmi2Status settle(Shim *s, fmi2Status status)
 
 #define SHIM(c) Shim *s = (Shim *)(c); if (s == NULL) return fmi2Error; s->error_logged = 0
 #define FORWARD(call) return settle(s, inner.call)
+#define STATE_LOG_NAME(s) NULL
 
 /* pythonfmu's component for s: made here and given back in release_inner, the two places that own
  * pythonfmu's lifetime. pythonfmu always logs to us; we decide what reaches the importer. */
@@ -182,26 +183,59 @@ GETTER_SETTER(Integer, fmi2Integer, const)
 GETTER_SETTER(Boolean, fmi2Boolean, const)
 GETTER_SETTER(String, fmi2String, const)
 
-fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *state) { SHIM(c); FORWARD(GetFMUstate(s->inner, state)); }
-fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate state) { SHIM(c); FORWARD(SetFMUstate(s->inner, state)); }
-fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *state) { SHIM(c); FORWARD(FreeFMUstate(s->inner, state)); }
+/* FMU states go through fmu_states.c (handles, envelope); what it refuses is logged here as fmi2Error. */
+static fmi2Status state_result(Shim *s, fmi2Status status, const char *why)
+{
+    if (why[0] != '\0') {
+        s->error_logged = 1;
+        if (s->host.logger != NULL)
+            s->host.logger(s->host.componentEnvironment, STATE_LOG_NAME(s), fmi2Error, "logStatusError", "%s", why);
+    }
+    return settle(s, status);
+}
+
+fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *state)
+{
+    MachineFields now = {0, 0.0, 0.0}; /* the state machine's fields go here */
+    char why[512] = "";
+    SHIM(c);
+    return state_result(s, fmu_state_get(s->inner, s, &now, state, why, sizeof(why)), why);
+}
+
+fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate state)
+{
+    MachineFields restored; /* the state machine takes these when the call settles to fmi2OK */
+    char why[512] = "";
+    SHIM(c);
+    return state_result(s, fmu_state_set(s->inner, state, &restored, why, sizeof(why)), why);
+}
+
+fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *state)
+{
+    char why[512] = "";
+    SHIM(c);
+    return state_result(s, fmu_state_free(s->inner, state, why, sizeof(why)), why);
+}
 
 fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate state, size_t *size)
 {
+    char why[512] = "";
     SHIM(c);
-    FORWARD(SerializedFMUstateSize(s->inner, state, size));
+    return state_result(s, fmu_state_serialized_size(s->inner, state, size, why, sizeof(why)), why);
 }
 
 fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate state, fmi2Byte bytes[], size_t size)
 {
+    char why[512] = "";
     SHIM(c);
-    FORWARD(SerializeFMUstate(s->inner, state, bytes, size));
+    return state_result(s, fmu_state_serialize(s->inner, state, bytes, size, why, sizeof(why)), why);
 }
 
 fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte bytes[], size_t size, fmi2FMUstate *state)
 {
+    char why[512] = "";
     SHIM(c);
-    FORWARD(DeSerializeFMUstate(s->inner, bytes, size, state));
+    return state_result(s, fmu_state_deserialize(s->inner, s, bytes, size, state, why, sizeof(why)), why);
 }
 
 fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference vUnknown_ref[],

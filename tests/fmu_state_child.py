@@ -17,6 +17,7 @@ from fmpy.fmi2 import (FMU2Slave, calloc, fmi2CallbackAllocateMemoryTYPE, fmi2Ca
                        fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, free)
 
 MESSAGES: list[str] = []
+NAMES: list[str] = []   # the instance names messages came with
 
 
 def _logger(env, name, status, category, message, arg):
@@ -24,6 +25,7 @@ def _logger(env, name, status, category, message, arg):
     # messages as (..., "%s", text); pythonfmu's come as the format itself.
     text = arg if message == b"%s" else message
     MESSAGES.append((text or b"").decode("utf-8", "replace"))
+    NAMES.append((name or b"").decode("utf-8", "replace"))
 
 
 _LOGGER6 = ctypes.CFUNCTYPE(None, c_void_p, c_char_p, c_int, c_char_p, c_char_p, c_char_p)(_logger)
@@ -45,6 +47,8 @@ class Binary:
         self.uri = ("file://" + self.dir + "/resources").encode()
         self.outputs = [v.valueReference for v in self.md.modelVariables
                         if v.causality == "output" and v.type == "Real"]
+        self.parameters = [v.valueReference for v in self.md.modelVariables
+                           if v.causality == "parameter" and v.type == "Real"]
 
     def fn(self, name, restype=c_int, argtypes=None):
         f = getattr(self.lib, name)

@@ -38,8 +38,9 @@
 
 typedef struct {
     fmi2Component inner;          /* pythonfmu's component */
+    PoolSlot *slot;               /* where it lives (pool.c): kept for the next instance when freed */
     fmi2CallbackFunctions host;   /* the importer's callbacks */
-    fmi2CallbackFunctions mine;   /* what pythonfmu gets: our logger */
+    fmi2CallbackFunctions mine;   /* unused: pythonfmu gets the slot's callbacks (pool.c) */
     fmi2Boolean logging_on;
     int error_logged;             /* set by the logger during a call */
 } Shim;
@@ -81,19 +82,20 @@ static fmi2Status settle(Shim *s, fmi2Status status)
 
 #define SHIM(c) Shim *s = (Shim *)(c); if (s == NULL) return fmi2Error; s->error_logged = 0
 #define FORWARD(call) return settle(s, inner.call)
-#define STATE_LOG_NAME(s) NULL
 
 /* pythonfmu's component for s: made here and given back in release_inner, the two places that own
  * pythonfmu's lifetime. pythonfmu always logs to us; we decide what reaches the importer. */
 static fmi2Component create_inner(Shim *s, fmi2String instanceName, fmi2Type fmuType, fmi2String fmuGUID,
                                   fmi2String fmuResourceLocation, fmi2Boolean visible)
 {
-    return inner.Instantiate(instanceName, fmuType, fmuGUID, fmuResourceLocation, &s->mine, visible, fmi2True);
+    s->slot = pool_take(s, &s->host, shim_logger, instanceName, fmuType, fmuGUID, fmuResourceLocation, visible);
+    return pool_inner(s->slot);
 }
 
 static void release_inner(Shim *s)
 {
-    inner.FreeInstance(s->inner);
+    pool_give_back(s->slot);
+    s->slot = NULL;
     s->inner = NULL;
 }
 
@@ -189,7 +191,7 @@ static fmi2Status state_result(Shim *s, fmi2Status status, const char *why)
     if (why[0] != '\0') {
         s->error_logged = 1;
         if (s->host.logger != NULL)
-            s->host.logger(s->host.componentEnvironment, STATE_LOG_NAME(s), fmi2Error, "logStatusError", "%s", why);
+            s->host.logger(s->host.componentEnvironment, pool_instance_name(s->slot), fmi2Error, "logStatusError", "%s", why);
     }
     return settle(s, status);
 }

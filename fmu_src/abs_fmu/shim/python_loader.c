@@ -138,6 +138,7 @@ static void unload_inner(void)
 
     if (inner_library == NULL)
         return;
+    pool_drain(); /* the idle components of pool.c, while pythonfmu can still free them */
     *(void **)&finalize = dlsym(inner_library, "finalizePythonInterpreter");
     if (finalize != NULL)
         finalize();

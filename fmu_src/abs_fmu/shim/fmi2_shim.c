@@ -38,8 +38,9 @@
 
 typedef struct {
     fmi2Component inner;          /* pythonfmu's component */
+    PoolSlot *slot;               /* where it lives (pool.c): kept for the next instance when freed */
     fmi2CallbackFunctions host;   /* the importer's callbacks */
-    fmi2CallbackFunctions mine;   /* what pythonfmu gets: our logger */
+    fmi2CallbackFunctions mine;   /* unused: pythonfmu gets the slot's callbacks (pool.c) */
     fmi2Boolean logging_on;
     int error_logged;             /* set by the logger during a call */
 } Shim;
@@ -87,12 +88,14 @@ static fmi2Status settle(Shim *s, fmi2Status status)
 static fmi2Component create_inner(Shim *s, fmi2String instanceName, fmi2Type fmuType, fmi2String fmuGUID,
                                   fmi2String fmuResourceLocation, fmi2Boolean visible)
 {
-    return inner.Instantiate(instanceName, fmuType, fmuGUID, fmuResourceLocation, &s->mine, visible, fmi2True);
+    s->slot = pool_take(s, &s->host, shim_logger, instanceName, fmuType, fmuGUID, fmuResourceLocation, visible);
+    return pool_inner(s->slot);
 }
 
 static void release_inner(Shim *s)
 {
-    inner.FreeInstance(s->inner);
+    pool_give_back(s->slot);
+    s->slot = NULL;
     s->inner = NULL;
 }
 
@@ -182,26 +185,59 @@ GETTER_SETTER(Integer, fmi2Integer, const)
 GETTER_SETTER(Boolean, fmi2Boolean, const)
 GETTER_SETTER(String, fmi2String, const)
 
-fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *state) { SHIM(c); FORWARD(GetFMUstate(s->inner, state)); }
-fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate state) { SHIM(c); FORWARD(SetFMUstate(s->inner, state)); }
-fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *state) { SHIM(c); FORWARD(FreeFMUstate(s->inner, state)); }
+/* FMU states go through fmu_states.c (handles, envelope); what it refuses is logged here as fmi2Error. */
+static fmi2Status state_result(Shim *s, fmi2Status status, const char *why)
+{
+    if (why[0] != '\0') {
+        s->error_logged = 1;
+        if (s->host.logger != NULL)
+            s->host.logger(s->host.componentEnvironment, pool_instance_name(s->slot), fmi2Error, "logStatusError", "%s", why);
+    }
+    return settle(s, status);
+}
+
+fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *state)
+{
+    MachineFields now = {0, 0.0, 0.0}; /* the state machine's fields go here */
+    char why[512] = "";
+    SHIM(c);
+    return state_result(s, fmu_state_get(s->inner, s, &now, state, why, sizeof(why)), why);
+}
+
+fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate state)
+{
+    MachineFields restored; /* the state machine takes these when the call settles to fmi2OK */
+    char why[512] = "";
+    SHIM(c);
+    return state_result(s, fmu_state_set(s->inner, state, &restored, why, sizeof(why)), why);
+}
+
+fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *state)
+{
+    char why[512] = "";
+    SHIM(c);
+    return state_result(s, fmu_state_free(s->inner, state, why, sizeof(why)), why);
+}
 
 fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate state, size_t *size)
 {
+    char why[512] = "";
     SHIM(c);
-    FORWARD(SerializedFMUstateSize(s->inner, state, size));
+    return state_result(s, fmu_state_serialized_size(s->inner, state, size, why, sizeof(why)), why);
 }
 
 fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate state, fmi2Byte bytes[], size_t size)
 {
+    char why[512] = "";
     SHIM(c);
-    FORWARD(SerializeFMUstate(s->inner, state, bytes, size));
+    return state_result(s, fmu_state_serialize(s->inner, state, bytes, size, why, sizeof(why)), why);
 }
 
 fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte bytes[], size_t size, fmi2FMUstate *state)
 {
+    char why[512] = "";
     SHIM(c);
-    FORWARD(DeSerializeFMUstate(s->inner, bytes, size, state));
+    return state_result(s, fmu_state_deserialize(s->inner, s, bytes, size, state, why, sizeof(why)), why);
 }
 
 fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference vUnknown_ref[],

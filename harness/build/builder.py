@@ -9,7 +9,8 @@ For each model folder ``fmu_src/<Model>/<Model>.py`` it
 2. completes modelDescription.xml from the slave's variable table (units,
    ModelStructure with real dependencies, InitialUnknowns, reproducible GUID;
    see ``model_description``);
-3. compiles the shim (``fmu_src/abs_fmu/shim``) as the FMU's binary, with
+3. compiles the shim (``fmu_src/abs_fmu/shim``) as the FMU's binary, with the
+   completed modelDescription's variable table compiled in (``model_table``) and
    pythonfmu's library beside it, so errors reach the importer as fmi2Error;
 4. records the Python environment it runs in (``resources/python-environment.txt``:
    this interpreter's executable and its shared libpython): a host that runs no
@@ -47,7 +48,7 @@ import abs_physics
 import numpy as np
 
 from .._version import __version__
-from . import model_description
+from . import model_description, model_table
 
 FMU_SRC = Path(abs_physics.__file__).resolve().parents[1]
 REPO_ROOT = FMU_SRC.parent
@@ -187,9 +188,10 @@ def load_slave_class(model: str, src: Path = FMU_SRC):
     return getattr(module, model)
 
 
-def compile_shim(out: Path, model: str, guid: str) -> None:
+def compile_shim(out: Path, model: str, guid: str, table: Path) -> None:
     """Compile the FMI shim into ``out`` with gcc and FMPy's FMI 2.0 headers, for the FMU ``model`` whose
-    modelDescription has ``guid``: the binary knows which FMU it is (MODEL_IDENTIFIER, MODEL_GUID)."""
+    modelDescription has ``guid`` and whose variables ``table`` lists (the header ``model_table.header``
+    writes): the binary knows which FMU it is (MODEL_IDENTIFIER, MODEL_GUID) and what it holds."""
     import fmpy
 
     cc = os.environ.get("CC") or shutil.which("gcc") or shutil.which("cc")
@@ -197,7 +199,7 @@ def compile_shim(out: Path, model: str, guid: str) -> None:
         raise BuildError(f"no C compiler (gcc) found: the FMU binaries are compiled from {SHIM_DIR}/*.c")
     headers = Path(fmpy.__file__).parent / "c-code"
     cmd = [cc, "-shared", "-fPIC", "-O2", "-std=c11", "-Wall", "-Wextra", f"-I{headers}",
-           f'-DMODEL_IDENTIFIER="{model}"', f'-DMODEL_GUID="{guid}"',
+           f'-DMODEL_IDENTIFIER="{model}"', f'-DMODEL_GUID="{guid}"', "-include", str(table),
            *map(str, sorted(SHIM_DIR.glob("*.c"))), "-o", str(out), "-ldl", "-lpthread"]
     done = subprocess.run(cmd, capture_output=True, text=True)
     if done.returncode != 0:
@@ -289,9 +291,7 @@ def build_model(model: str, dest: Path = DEFAULT_DEST, force: bool = False, src:
         tmp = Path(tmp)
         raw = FmuBuilder.build_FMU(src / model / f"{model}.py", dest=tmp,
                                    project_files=[FMU_SRC / p for p in SHARED_PACKAGES])
-        shim = tmp / "shim.so"
         guid = model_description.guid_for(digest)
-        compile_shim(shim, model, guid)
         with zipfile.ZipFile(raw) as z:
             entries = {n: z.read(n) for n in z.namelist()
                        if not n.startswith("binaries/") and n != "modelDescription.xml"}
@@ -300,6 +300,11 @@ def build_model(model: str, dest: Path = DEFAULT_DEST, force: bool = False, src:
                 generation_tool=f"abs-cosim {__version__} (PythonFMU {pythonfmu_version})",
                 description=getattr(slave, "description", None))
         entries["modelDescription.xml"] = xml
+        # the binary's variable table is the completed XML's: what an importer reads is what it checks
+        table = tmp / "model_table.h"
+        table.write_text(model_table.header(xml))
+        shim = tmp / "shim.so"
+        compile_shim(shim, model, guid, table)
         for doc in sorted((src / model).glob("*.md")):
             entries[f"documentation/{doc.name}"] = doc.read_bytes()
         info = {"model": model, "digest": digest, "abs_cosim": __version__, "pythonfmu": pythonfmu_version,

@@ -3,6 +3,7 @@
  *
  *   python_loader.c  loads Python (when the host runs none) and pythonfmu's library: `inner`
  *   fmi2_shim.c      the FMI 2.0 functions importers call
+ *   variables.c      the FMU's variables (model_table.h, generated from its modelDescription.xml)
  */
 #ifndef ABS_SHIM_H
 #define ABS_SHIM_H
@@ -40,5 +41,34 @@ extern InnerFunctions inner;
 /* Load Python if needed and pythonfmu's library, once per process (thread-safe). On failure returns 0
  * with the reason in why. */
 int load_inner(char *why, size_t why_size);
+
+/* ---------------------------------------------------------- variables.c */
+
+/* One ScalarVariable of the modelDescription.xml the builder compiled in (model_table.h). */
+typedef enum { TYPE_Real, TYPE_Integer, TYPE_Boolean, TYPE_String, TYPE_Enumeration } VariableType;
+typedef enum {
+    CAUSALITY_parameter, CAUSALITY_calculatedParameter, CAUSALITY_input, CAUSALITY_output,
+    CAUSALITY_local, CAUSALITY_independent
+} Causality;
+typedef enum {
+    VARIABILITY_constant, VARIABILITY_fixed, VARIABILITY_tunable, VARIABILITY_discrete,
+    VARIABILITY_continuous
+} Variability;
+typedef struct {
+    fmi2ValueReference vr;
+    VariableType type;
+    Causality causality;
+    Variability variability;
+    const char *name;
+} ModelVariable;
+
+extern const size_t model_variable_count;
+/* The variable with value reference vr, or NULL. */
+const ModelVariable *model_variable(fmi2ValueReference vr);
+const char *type_name(VariableType type);           /* "Real" ... */
+const char *causality_name(Causality causality);    /* "an output" ... */
+/* 0 if text is strict UTF-8 (as Python's decoder: no overlong forms, surrogates, > U+10FFFF);
+ * else 1 with the offset of the first bad byte in *bad_at. */
+int utf8_invalid(const char *text, size_t *bad_at);
 
 #endif

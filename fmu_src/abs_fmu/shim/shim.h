@@ -2,8 +2,9 @@
  * shim.h - what the parts of the FMU binary share (see fmi2_shim.c for what the shim is).
  *
  *   python_loader.c  loads Python (when the host runs none) and pythonfmu's library: `inner`
- *   fmi2_shim.c      the FMI 2.0 functions importers call
+ *   fmi2_shim.c      the FMI 2.0 functions importers call: the state machine, the checks, forwarding
  *   variables.c      the FMU's variables (model_table.h, generated from its modelDescription.xml)
+ *   resource_uri.c   fmuResourceLocation: URI to a path pythonfmu reads correctly
  */
 #ifndef ABS_SHIM_H
 #define ABS_SHIM_H
@@ -70,5 +71,16 @@ const char *causality_name(Causality causality);    /* "an output" ... */
 /* 0 if text is strict UTF-8 (as Python's decoder: no overlong forms, surrogates, > U+10FFFF);
  * else 1 with the offset of the first bad byte in *bad_at. */
 int utf8_invalid(const char *text, size_t *bad_at);
+
+/* ------------------------------------------------------- resource_uri.c */
+
+/* The folder fmuResourceLocation names, as a plain path in path[path_size]: file:///p, file:/p,
+ * file://localhost/p with every %XX decoded, or a plain absolute path taken as it is. The folder
+ * must hold a readable slavemodule.txt and the .py it names. On failure returns 0 with the reason
+ * (naming the URI and the decoded path) in why. */
+int resource_folder(const char *uri, char *path, size_t path_size, char *why, size_t why_size);
+/* 1 if pythonfmu 0.7.0 would read path wrongly as its resource location: it decodes "%20", drops
+ * the first "file://" anywhere in it, and needs UTF-8. */
+int misread_by_pythonfmu(const char *path);
 
 #endif

@@ -247,6 +247,16 @@ def case_instantiate(fmu):
             "wrong folder": "file:///nonexistent/resources"}
     for label, u in uris.items():
         attempt(label, uri=u.encode())
+    # a copy with other start values (harness/engines/ssp_starts.py) shares the binary: its GUID is
+    # taken when its resources folder records it as a copy of this FMU, and only then
+    record = os.path.join(resources, "guid-of-copy.txt")
+    copy_guid = b"{11111111-2222-3333-4444-555555555555}"
+    for label, model_guid in (("copy", raw.md.guid), ("copy of another FMU", "{00000000-0000-0000-0000-0000000000ff}")):
+        with open(record, "w") as f:
+            f.write(f"{copy_guid.decode()}\n{model_guid}\n")
+        attempt(label, guid=copy_guid)
+    attempt("copy record, another GUID", guid=b"{22222222-2222-3333-4444-555555555555}")
+    os.remove(record)
     LOG.clear()
     c = raw.instantiate(name="the host's é".encode())
     raw.set("Real", [999999], [0.0])

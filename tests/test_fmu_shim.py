@@ -127,9 +127,11 @@ REFUSED_AT_INSTANTIATE = {
     "relative": '"resources" is neither a file URI',
     "http": "is neither a file URI",
     "wrong folder": 'is the folder "/nonexistent/resources", which has no readable slavemodule.txt',
+    "copy of another FMU": 'wrong GUID "{11111111-2222-3333-4444-555555555555}"',
+    "copy record, another GUID": 'wrong GUID "{22222222-2222-3333-4444-555555555555}"',
 }
 ACCEPTED_AT_INSTANTIATE = ("file:///p", "file:/p", "file://localhost/p", "plain path", "trailing slash",
-                           "every char escaped")
+                           "every char escaped", "copy")
 
 
 @pytest.mark.parametrize("model", ALL_MODELS)

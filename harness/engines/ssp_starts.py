@@ -18,10 +18,13 @@ component whose values differ from its FMU's a copy of that FMU (one file per di
   Python host that already runs the model's FMU from ``dist/`` would otherwise run the copy
   with dist/'s class;
 * a GUID of its own (derived from the original's and the values), because a copy is another
-  FMU to a host that caches FMUs by GUID.
+  FMU to a host that caches FMUs by GUID; ``resources/guid-of-copy.txt`` records it and the
+  original's, which is the one the shared binary knows, so that the binary's fmi2Instantiate takes
+  the copy's GUID (fmu_src/abs_fmu/shim/resource_uri.c).
 
 Everything else (binaries, the C shim, the packages, documentation, build-info.json with the
-build digest) is the original's, byte for byte; ``resources/ssp-start-values.json`` is new. The same module makes the copy name what went
+build digest) is the original's, byte for byte; ``resources/ssp-start-values.json`` and
+``resources/guid-of-copy.txt`` are new. The same module makes the copy name what went
 wrong when a host sets an input to 0.0 out of its range before the first step -- FMPy's
 ``simulate_ssp`` sets every connector to 0.0 there (docs/ssp.md).
 """
@@ -42,6 +45,8 @@ from ..fmi.values import as_type, literal
 SUFFIX = "_ssp_starts"
 #: what a copy records about itself (component, source FMU, the values it changed)
 RECORD = "resources/ssp-start-values.json"
+#: the copy's GUID and its model's (line 1, line 2): the shared binary accepts the copy's GUID by it
+COPY_GUIDS = "resources/guid-of-copy.txt"
 
 _MODULE = '''"""{model} as exported into an SSP archive by abs-cosim: it starts at the values in
 resources/ssp-start-values.json (the scenario's parameters and consistent inputs, also the start
@@ -55,18 +60,21 @@ from urllib.parse import unquote as _unquote, urlparse as _urlparse
 from {model} import {model} as _Model
 
 
-def _start_values(resources):
-    """name -> start value, from this copy's resources folder (what the host passed: a path or a URI;
+def _record(resources):
+    """This copy's ssp-start-values.json, from its resources folder (what the host passed: a path or a URI;
     hosts need not extract modelDescription.xml, FMPy's simulate_fmu does not)."""
     folder = _Path(_unquote(_urlparse(resources).path) if str(resources).startswith("file:") else resources)
-    return _json.loads((folder / "ssp-start-values.json").read_text())["start_values"]
+    return _json.loads((folder / "ssp-start-values.json").read_text())
 
 
 class {model}{suffix}(_Model):
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
         self._before_first_step = True
-        starts = _start_values(self.resources)
+        record = _record(self.resources)
+        starts = record["start_values"]
+        # the SSD's component name: the FMU binary gives pythonfmu a fixed instance name, not the host's
+        self._component = record["component"]
         for var in self.VARIABLES:
             if var.name not in starts:
                 continue
@@ -84,7 +92,7 @@ class {model}{suffix}(_Model):
             allowed = (("(" if var.lo_open else "[") + f"{{var.lo:g}}, "
                        + (f"{{var.hi:g}}]" if var.hi is not None else "inf)"))
             what = var.description.split(":")[0].split(";")[0] if var.description else var.name
-            self._error(f"{{self.instance_name}}.{{var.name}} = 0 before the first step is out of range, allowed "
+            self._error(f"{{self._component}}.{{var.name}} = 0 before the first step is out of range, allowed "
                         f"{{allowed}} for the {{what}}: the importer set this input to 0.0, not its connected "
                         f"output's value; FMPy's simulate_ssp starts every connector at 0.0 (this FMU starts it "
                         f"at {{getattr(self, var.name)!r}}). Run the SSP in libcosim, ecospy or "
@@ -158,7 +166,8 @@ def baked_fmu(original: Path, component: str, values: dict) -> bytes:
     if RECORD in files:  # a copy: derive from the model's own GUID, so that re-exporting changes nothing
         source_guid = json.loads(files[RECORD])["model_guid"]
     digest = hashlib.sha256(repr(sorted((k, literal(v)) for k, v in values.items())).encode()).hexdigest()
-    root.set("guid", "{" + str(uuid.uuid5(uuid.NAMESPACE_URL, f"abs-cosim-ssp:{source_guid}:{digest}")) + "}")
+    guid = "{" + str(uuid.uuid5(uuid.NAMESPACE_URL, f"abs-cosim-ssp:{source_guid}:{digest}")) + "}"
+    root.set("guid", guid)
     found = set()
     for sv in root.iter("ScalarVariable"):
         if sv.get("name") in values:
@@ -171,6 +180,7 @@ def baked_fmu(original: Path, component: str, values: dict) -> bytes:
         "modelDescription.xml": b'<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="utf-8"),
         "resources/slavemodule.txt": f"{model}{SUFFIX}".encode(),
         f"resources/{model}{SUFFIX}.py": _MODULE.format(model=model, suffix=SUFFIX).encode(),
+        COPY_GUIDS: f"{guid}\n{source_guid}\n".encode(),
         RECORD: json.dumps({"about": f"abs-cosim export-ssp: component {component}'s copy of {model}.fmu, which "
                                      "starts at these values (modelDescription.xml's start values too)",
                             "component": component, "model": model, "model_guid": source_guid,

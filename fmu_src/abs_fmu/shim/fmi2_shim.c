@@ -334,9 +334,8 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
         instantiate_failed(functions, "?", "fmi2Instantiate: missing instance name (NULL or empty)");
         return NULL;
     }
-    if (fmuGUID == NULL || strcmp(fmuGUID, MODEL_GUID) != 0) {
-        instantiate_failed(functions, instanceName, "fmi2Instantiate: wrong GUID %s%.100s%s: this FMU (%s) is %s",
-                           fmuGUID ? "\"" : "NULL", fmuGUID ? fmuGUID : "", fmuGUID ? "\"" : "",
+    if (fmuGUID == NULL) {
+        instantiate_failed(functions, instanceName, "fmi2Instantiate: wrong GUID NULL: this FMU (%s) is %s",
                            MODEL_IDENTIFIER, MODEL_GUID);
         return NULL;
     }
@@ -353,6 +352,11 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     }
     if (!resource_folder(fmuResourceLocation, folder, sizeof(folder), why, sizeof(why))) {
         instantiate_failed(functions, instanceName, "fmi2Instantiate: %s", why);
+        return NULL;
+    }
+    if (strcmp(fmuGUID, MODEL_GUID) != 0 && !is_a_copy_with_guid(folder, fmuGUID)) {
+        instantiate_failed(functions, instanceName, "fmi2Instantiate: wrong GUID \"%.100s\": this FMU (%s) is %s",
+                           fmuGUID, MODEL_IDENTIFIER, MODEL_GUID);
         return NULL;
     }
     if (!load_inner(why, sizeof(why))) {

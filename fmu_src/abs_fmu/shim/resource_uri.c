@@ -119,3 +119,19 @@ int misread_by_pythonfmu(const char *path)
     size_t bad_at;
     return strstr(path, "%20") != NULL || strstr(path, "file://") != NULL || utf8_invalid(path, &bad_at);
 }
+
+int is_a_copy_with_guid(const char *folder, const char *guid)
+{
+    char file[4200], copy[256] = "", model[256] = "";
+    FILE *f;
+
+    snprintf(file, sizeof(file), "%s/%s", folder, COPY_GUID_FILE);
+    if ((f = fopen(file, "r")) == NULL)
+        return 0;
+    if (fgets(copy, sizeof(copy), f) == NULL || fgets(model, sizeof(model), f) == NULL)
+        copy[0] = '\0';
+    fclose(f);
+    copy[strcspn(copy, "\r\n")] = '\0';
+    model[strcspn(model, "\r\n")] = '\0';
+    return copy[0] != '\0' && strcmp(copy, guid) == 0 && strcmp(model, MODEL_GUID) == 0;
+}

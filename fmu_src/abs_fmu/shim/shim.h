@@ -79,6 +79,11 @@ int utf8_invalid(const char *text, size_t *bad_at);
  * must hold a readable slavemodule.txt and the .py it names. On failure returns 0 with the reason
  * (naming the URI and the decoded path) in why. */
 int resource_folder(const char *uri, char *path, size_t path_size, char *why, size_t why_size);
+/* A copy of this FMU with other start values (harness/engines/ssp_starts.py) has the same binary and
+ * a GUID of its own: its resources folder records that GUID (line 1) and this FMU's (line 2) here. */
+#define COPY_GUID_FILE "guid-of-copy.txt"
+/* 1 if folder is the resources folder of such a copy whose GUID is guid. */
+int is_a_copy_with_guid(const char *folder, const char *guid);
 /* 1 if pythonfmu 0.7.0 would read path wrongly as its resource location: it decodes "%20", drops
  * the first "file://" anywhere in it, and needs UTF-8. */
 int misread_by_pythonfmu(const char *path);

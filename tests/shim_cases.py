@@ -438,6 +438,29 @@ def case_logging(fmu):
     return out
 
 
+def case_fatal(fmu):
+    """After fmi2Fatal from pythonfmu (its instance is destroyed) every call but fmi2FreeInstance is refused,
+    and freeing does not touch pythonfmu's broken instance. Bytes that are not a state made pythonfmu 0.7.0
+    fail with fmi2Fatal (a Python exception); once FMU states are checked before pythonfmu, the same call
+    is a plain fmi2Error and the instance carries on."""
+    raw = Raw(fmu)
+    raw.instantiate()
+    raw.init()
+    messages()
+    data = b"not a state"
+    state = c_void_p()
+    status = raw.call("fmi2DeSerializeFMUstate", (ctypes.c_char * len(data)).from_buffer_copy(data),
+                      c_size_t(len(data)), byref(state))
+    out = {"deserialize": status, "messages": messages(), "after": []}
+    real = vr_of(raw, type="Real")
+    for label, call in (("doStep", lambda: raw.step(0.0)), ("getReal", lambda: raw.get("Real", [real.valueReference])[0]),
+                        ("reset", lambda: raw.call("fmi2Reset")), ("terminate", lambda: raw.call("fmi2Terminate"))):
+        out["after"].append({"call": label, "status": call(), "messages": messages()})
+    raw.free()
+    out["freed"] = True
+    return out
+
+
 if __name__ == "__main__":
     result = globals()[f"case_{sys.argv[1]}"](*sys.argv[2:])
     print("RESULT " + json.dumps(result), flush=True)

@@ -44,7 +44,7 @@ CASES = [
     ("LuGreLumpedTire", "run", dict(omega=math.inf), "fmi2SetReal", "omega = inf is out of range"),
     ("MagicFormulaTire", "run", dict(theta=-math.inf), "fmi2SetReal", "theta = -inf is out of range"),
     ("LuGreSteadyTire", "run", dict(sigma0=50.0), "fmi2SetReal",
-     "sigma0 is a fixed parameter: it can only be set before exitInitializationMode"),
+     "(sigma0) is a fixed parameter: it can only be set before fmi2ExitInitializationMode"),
 ]
 
 
@@ -85,7 +85,12 @@ def test_step_after_failed_initialisation_is_refused(instance):
     with pytest.raises(FmuError) as caught:
         inst.step(0.0, 1e-3)
     assert caught.value.status == FMI2_ERROR
-    assert "sigma0 = -1" in caught.value.messages[-1]
+    # the FMU's state machine: a refused exitInitializationMode leaves it in InitializationMode ...
+    assert "fmi2DoStep is not allowed in state InitializationMode" in caught.value.messages[-1]
+    inst.set(sigma0=float(inst.fmu.variables["sigma0"].start))  # ... where the parameter can be fixed
+    inst.exit_initialization()
+    inst.step(0.0, 1e-3)
+    assert math.isfinite(inst.get("Fx"))
 
 
 def test_nonpositive_step_size(instance):

@@ -246,3 +246,16 @@ def test_errors_are_errors_whatever_the_log_categories_and_only_the_asked_ones_a
     assert shown == {"default": True, "logAll": True, "logStatusError": True, "logStatusWarning": False,
                      "off": True, "off logStatusError": False, "all again": True}
     assert all("nan" in m for r in got.values() for m in r["messages"])
+
+
+@pytest.mark.parametrize("model", ["QuarterCar", "PIController", "MagicFormulaTire"])
+def test_after_a_fatal_error_only_free_instance_is_allowed(built_fmus, model):
+    got = child("fatal", built_fmus[model])
+    assert got["freed"]
+    if got["deserialize"] == 4:  # pythonfmu raised: its instance is gone
+        for r in got["after"]:
+            assert r["status"] == ERROR and said(r["messages"], f"fmi2{r['call'][0].upper()}{r['call'][1:]} is not "
+                                                 "allowed in state Fatal"), r
+    else:  # FMU states checked before pythonfmu (branch i11-states): refused, and the instance carries on
+        assert got["deserialize"] == ERROR and got["messages"], got
+        assert {r["call"]: r["status"] for r in got["after"]}["doStep"] == 0, got

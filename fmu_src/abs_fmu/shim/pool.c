@@ -128,14 +128,15 @@ PoolSlot *pool_take(void *owner, const fmi2CallbackFunctions *host, fmi2Callback
     return slot;
 }
 
+void pool_never_reuse(PoolSlot *slot)
+{
+    if (slot != NULL)
+        slot->broken = 1;
+}
+
 fmi2Component pool_inner(const PoolSlot *slot)
 {
     return slot != NULL ? slot->inner : NULL;
-}
-
-fmi2String pool_instance_name(const PoolSlot *slot)
-{
-    return slot != NULL ? slot->instance_name : NULL;
 }
 
 void pool_give_back(PoolSlot *slot)

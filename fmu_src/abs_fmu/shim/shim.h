@@ -2,7 +2,9 @@
  * shim.h - what the parts of the FMU binary share (see fmi2_shim.c for what the shim is).
  *
  *   python_loader.c  loads Python (when the host runs none) and pythonfmu's library: `inner`
- *   fmi2_shim.c      the FMI 2.0 functions importers call
+ *   fmi2_shim.c      the FMI 2.0 functions importers call: the state machine, the checks, forwarding
+ *   variables.c      the FMU's variables (model_table.h, generated from its modelDescription.xml)
+ *   resource_uri.c   fmuResourceLocation: URI to a path pythonfmu reads correctly
  *   fmu_states.c     FMU-state handles and the serialization envelope around pythonfmu's states
  *   pool.c           pythonfmu's components, reused from one instance to the next
  */
@@ -42,6 +44,51 @@ extern InnerFunctions inner;
 /* Load Python if needed and pythonfmu's library, once per process (thread-safe). On failure returns 0
  * with the reason in why. */
 int load_inner(char *why, size_t why_size);
+
+/* ---------------------------------------------------------- variables.c */
+
+/* One ScalarVariable of the modelDescription.xml the builder compiled in (model_table.h). */
+typedef enum { TYPE_Real, TYPE_Integer, TYPE_Boolean, TYPE_String, TYPE_Enumeration } VariableType;
+typedef enum {
+    CAUSALITY_parameter, CAUSALITY_calculatedParameter, CAUSALITY_input, CAUSALITY_output,
+    CAUSALITY_local, CAUSALITY_independent
+} Causality;
+typedef enum {
+    VARIABILITY_constant, VARIABILITY_fixed, VARIABILITY_tunable, VARIABILITY_discrete,
+    VARIABILITY_continuous
+} Variability;
+typedef struct {
+    fmi2ValueReference vr;
+    VariableType type;
+    Causality causality;
+    Variability variability;
+    const char *name;
+} ModelVariable;
+
+extern const size_t model_variable_count;
+/* The variable with value reference vr, or NULL. */
+const ModelVariable *model_variable(fmi2ValueReference vr);
+const char *type_name(VariableType type);           /* "Real" ... */
+const char *causality_name(Causality causality);    /* "an output" ... */
+/* 0 if text is strict UTF-8 (as Python's decoder: no overlong forms, surrogates, > U+10FFFF);
+ * else 1 with the offset of the first bad byte in *bad_at. */
+int utf8_invalid(const char *text, size_t *bad_at);
+
+/* ------------------------------------------------------- resource_uri.c */
+
+/* The folder fmuResourceLocation names, as a plain path in path[path_size]: file:///p, file:/p,
+ * file://localhost/p with every %XX decoded, or a plain absolute path taken as it is. The folder
+ * must hold a readable slavemodule.txt and the .py it names. On failure returns 0 with the reason
+ * (naming the URI and the decoded path) in why. */
+int resource_folder(const char *uri, char *path, size_t path_size, char *why, size_t why_size);
+/* A copy of this FMU with other start values (harness/engines/ssp_starts.py) has the same binary and
+ * a GUID of its own: its resources folder records that GUID (line 1) and this FMU's (line 2) here. */
+#define COPY_GUID_FILE "guid-of-copy.txt"
+/* 1 if folder is the resources folder of such a copy whose GUID is guid. */
+int is_a_copy_with_guid(const char *folder, const char *guid);
+/* 1 if pythonfmu 0.7.0 would read path wrongly as its resource location: it decodes "%20", drops
+ * the first "file://" anywhere in it, and needs UTF-8. */
+int misread_by_pythonfmu(const char *path);
 
 /* ------------------------------------------------------------- FMU states (fmu_states.c)
  *
@@ -91,8 +138,9 @@ PoolSlot *pool_take(void *owner, const fmi2CallbackFunctions *host, fmi2Callback
 fmi2Component pool_inner(const PoolSlot *slot);
 /* Reset the slot's component and keep it for the next instance (or free it: reset failed, pooling off). */
 void pool_give_back(PoolSlot *slot);
-/* The owner's instance name (pythonfmu keeps the name of the slot's first instance). */
-fmi2String pool_instance_name(const PoolSlot *slot);
+/* The slot is not kept when given back: its resource location is one of a kind (fmi2_shim.c's private
+ * link to a folder pythonfmu would misread, removed with the instance). */
+void pool_never_reuse(PoolSlot *slot);
 /* Free every idle slot: python_loader.c's unload_inner, before pythonfmu finalises. */
 void pool_drain(void);
 

@@ -120,7 +120,7 @@ def test_road_object_checks_its_parameters_and_names_the_table_rows_as_events():
     """The reference engine builds the same object as the FMU: it refuses what the FMU refuses (it took
     float(theta_constant) and int(interpolation) before), and restarts where theta kinks or jumps."""
     base = dict(preset="dry", theta_constant=1.0, table="", interpolation=0)
-    with pytest.raises(ParameterError, match=r"theta_constant = 0 is out of range: allowed \(0, inf\)"):
+    with pytest.raises(ParameterError, match=r"theta_constant = 0 is out of range: allowed \(0, 1000\]"):
         road.Road.from_values({**base, "theta_constant": 0.0})
     with pytest.raises(ParameterError, match="interpolation = 2 is not a known value"):
         road.Road.from_values({**base, "interpolation": 2})

@@ -216,7 +216,7 @@ def test_controller_state_save_restore(instance, model, inputs):
 
 
 @pytest.mark.parametrize("model, values, message", [
-    ("PIController", dict(Kp=-1.0), "Kp = -1 is out of range: allowed [0, inf)"),
+    ("PIController", dict(Kp=-1.0), "Kp = -1 is out of range: allowed [0, 1e+08]"),
     ("PIController", dict(Ts=0.0), "Ts = 0 is out of range: allowed [1e-06, 1]"),
     ("PIController", dict(preset="aggressive"), "preset = 'aggressive' is not a known value"),
     ("SlidingModeController", dict(Ka=-675.0), "Ka = -675 is out of range"),
@@ -227,7 +227,7 @@ def test_controller_state_save_restore(instance, model, inputs):
     ("BangBangABS", dict(T_B=0.0), "T_B = 0 is out of range"),
     ("BangBangABS", dict(slip_d=1.5), "slip_d = 1.5 is out of range"),
     ("PIController", dict(patch_edges=3), "patch_edges = 3 is not a known value: allowed one of 1, 2"),
-    ("SlidingModeController", dict(theta_hat=0.0), "theta_hat = 0 is out of range: allowed (0, inf)"),
+    ("SlidingModeController", dict(theta_hat=0.0), "theta_hat = 0 is out of range: allowed (0, 1000]"),
 ])
 def test_bad_controller_parameters_give_fmi2error(instance, model, values, message):
     inst = instance(model, "abs")
@@ -282,10 +282,10 @@ def test_the_fmu_is_its_registered_physics_object(instance, model):
 
 
 @pytest.mark.parametrize("model, values, message", [
-    ("PIController", dict(theta_hat=0.0), "theta_hat = 0 is out of range: allowed (0, inf)"),
+    ("PIController", dict(theta_hat=0.0), "theta_hat = 0 is out of range: allowed (0, 1000]"),
     ("PIController", dict(patch_edges=3), "patch_edges = 3 is not a known value: allowed one of 1, 2"),
     ("PIController", dict(Ts=0.0), "Ts = 0 is out of range: allowed [1e-06, 1]"),
-    ("SlidingModeController", dict(theta_hat=-1.0), "theta_hat = -1 is out of range: allowed (0, inf)"),
+    ("SlidingModeController", dict(theta_hat=-1.0), "theta_hat = -1 is out of range: allowed (0, 1000]"),
     ("SlidingModeController", dict(patch_edges=0), "patch_edges = 0 is not a known value"),
     ("RuleBasedABS", dict(Ts=-1.0), "Ts = -1 is out of range"),
     ("BangBangABS", dict(R=0.0), "R = 0 is out of range"),
@@ -309,7 +309,7 @@ def test_the_reference_engine_refuses_a_bad_controller_parameter(built_fmus):
 
     system = build_system(load("thesis-pi"))
     try:
-        with pytest.raises(ParameterError, match=r"theta_hat = 0 is out of range: allowed \(0, inf\)"):
+        with pytest.raises(ParameterError, match=r"theta_hat = 0 is out of range: allowed \(0, 1000\]"):
             Reference(system).run({"abs": {"theta_hat": 0.0}})
     finally:
         system.close()

@@ -21,25 +21,27 @@ CASES = [
     ("LuGreLumpedTire", "init", dict(mu_c=0.6), "fmi2ExitInitializationMode",
      "mu_c = 0.6 is out of range: allowed (0, mu_s] = (0, 0.5]"),
     ("LuGreSteadyTire", "init", dict(mu_c=0.9, mu_s=0.5), "fmi2ExitInitializationMode", "mu_c = 0.9"),
-    ("LuGreLumpedTire", "init", dict(sigma0=0.0), "fmi2ExitInitializationMode",
-     "sigma0 = 0 is out of range: allowed (0, inf)"),
-    ("LuGreDistributedTire", "init", dict(sigma0=-5.0), "fmi2ExitInitializationMode", "sigma0 = -5"),
-    ("LuGreSteadyTire", "init", dict(L=0.0), "fmi2ExitInitializationMode", "L = 0 is out of range: allowed (0, inf)"),
-    ("LuGreDistributedTire", "init", dict(L=-0.1), "fmi2ExitInitializationMode", "L = -0.1"),
-    ("LuGreDistributedTire", "init", dict(n_cells=0), "fmi2ExitInitializationMode",
-     "n_cells = 0 is out of range: allowed [1, inf)"),
-    ("LuGreDistributedTire", "init", dict(patch_edges=3), "fmi2ExitInitializationMode",
+    # a parameter outside its own range is refused when set (the old value stays); relations between
+    # parameters (mu_c <= mu_s) when the model is built, at exitInitializationMode
+    ("LuGreLumpedTire", "init", dict(sigma0=0.0), "fmi2SetReal",
+     "sigma0 = 0 is out of range: allowed (0, 1e+06]"),
+    ("LuGreDistributedTire", "init", dict(sigma0=-5.0), "fmi2SetReal", "sigma0 = -5"),
+    ("LuGreSteadyTire", "init", dict(L=0.0), "fmi2SetReal", "L = 0 is out of range: allowed (0, 10]"),
+    ("LuGreDistributedTire", "init", dict(L=-0.1), "fmi2SetReal", "L = -0.1"),
+    ("LuGreDistributedTire", "init", dict(n_cells=0), "fmi2SetInteger",
+     "n_cells = 0 is out of range: allowed [1, 10000]"),
+    ("LuGreDistributedTire", "init", dict(patch_edges=3), "fmi2SetInteger",
      "patch_edges = 3 is not a known value: allowed one of 1, 2"),
     ("LuGreLumpedTire", "init", dict(preset="table-3.1-as-printed"), "fmi2ExitInitializationMode",
      "mu_c = 0.9 is out of range"),
-    ("MagicFormulaTire", "init", dict(R=0.0), "fmi2ExitInitializationMode", "R = 0 is out of range"),
+    ("MagicFormulaTire", "init", dict(R=0.0), "fmi2SetReal", "R = 0 is out of range: allowed [0.05, 5]"),
     ("LuGreSteadyTire", "init", dict(preset="wet"), "fmi2SetString",
      "preset = 'wet' is not a known value: allowed one of 'table-4.2', 'appendix-c-as-coded'"),
     ("MagicFormulaTire", "init", dict(preset="table-4.2"), "fmi2SetString",
      "preset = 'table-4.2' is not a known value: allowed one of 'table-b.5'"),
-    ("LuGreLumpedTire", "run", dict(Fz=-100.0), "fmi2SetReal", "Fz = -100 is out of range: allowed [0, inf)"),
-    ("MagicFormulaTire", "run", dict(Fz=-1.0), "fmi2SetReal", "Fz = -1 is out of range: allowed [0, inf)"),
-    ("LuGreSteadyTire", "run", dict(theta=0.0), "fmi2SetReal", "theta = 0 is out of range: allowed (0, inf)"),
+    ("LuGreLumpedTire", "run", dict(Fz=-100.0), "fmi2SetReal", "Fz = -100 is out of range: allowed [0, 1e+07]"),
+    ("MagicFormulaTire", "run", dict(Fz=-1.0), "fmi2SetReal", "Fz = -1 is out of range: allowed [0, 1e+07]"),
+    ("LuGreSteadyTire", "run", dict(theta=0.0), "fmi2SetReal", "theta = 0 is out of range: allowed (0, 1000]"),
     ("LuGreDistributedTire", "run", dict(v=math.nan), "fmi2SetReal", "v = nan is out of range"),
     ("LuGreLumpedTire", "run", dict(omega=math.inf), "fmi2SetReal", "omega = inf is out of range"),
     ("MagicFormulaTire", "run", dict(theta=-math.inf), "fmi2SetReal", "theta = -inf is out of range"),
@@ -81,11 +83,11 @@ def test_rejected_input_keeps_the_previous_value_and_the_host_goes_on(instance):
 def test_step_after_failed_initialisation_is_refused(instance):
     inst = instance("LuGreLumpedTire")
     with pytest.raises(FmuError):
-        inst.initialize(sigma0=-1.0)
+        inst.initialize(mu_c=0.6)  # each in range, mu_c > mu_s = 0.5 is not
     with pytest.raises(FmuError) as caught:
         inst.step(0.0, 1e-3)
     assert caught.value.status == FMI2_ERROR
-    assert "sigma0 = -1" in caught.value.messages[-1]
+    assert "mu_c = 0.6 is out of range: allowed (0, mu_s] = (0, 0.5]" in caught.value.messages[-1]
 
 
 def test_nonpositive_step_size(instance):
@@ -117,7 +119,7 @@ def test_a_new_instance_works_after_an_error(instance, model):
     ("BrakeActuator", dict(tau=-0.01), "tau = -0.01 is out of range"),
     ("BrakeActuator", dict(valve=3), "valve = 3 is not a known value: allowed one of -2, -1, 0, 1, 2"),
     ("Road", dict(table="0 1; 10"), "table = '0 1; 10' is out of range"),
-    ("Road", dict(theta_constant=0.0), "theta_constant = 0 is out of range: allowed (0, inf)"),
+    ("Road", dict(theta_constant=0.0), "theta_constant = 0 is out of range: allowed (0, 1000]"),
     ("Driver", dict(profile="pulse"), "profile = 'pulse' is not a known value"),
     ("Driver", dict(profile="ramp", rate=0.0), "rate = 0 is out of range"),
 ])

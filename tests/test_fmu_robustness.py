@@ -137,11 +137,11 @@ EXPECTED = {  # case -> (the FMI function that returns fmi2Error, what its messa
     "startTime=nan": ("fmi2SetupExperiment", "fmi2SetupExperiment refused: startTime = nan is out of range: "
                                              "allowed [0, inf)"),
     "startTime=inf": ("fmi2SetupExperiment", "startTime = inf is out of range"),
-    "Ts=1e-300": ("fmi2ExitInitializationMode", "Ts = 1e-300 is out of range: allowed [1e-06, 1]"),
-    "Ts=nan": ("fmi2ExitInitializationMode", "Ts = nan is out of range: allowed [1e-06, 1]"),
-    "v0=1e300": ("fmi2ExitInitializationMode", "v0 = 1e+300 is out of range: allowed [0, 100]"),
-    "A_plus=nan": ("fmi2ExitInitializationMode", "A_plus = nan is out of range: allowed (a_plus, inf) = (8, inf) "
-                                                 "(not a finite number)"),
+    # parameters are range-checked when set (the set call fails, the old value stays)
+    "Ts=1e-300": ("fmi2SetReal", "Ts = 1e-300 is out of range: allowed [1e-06, 1]"),
+    "Ts=nan": ("fmi2SetReal", "Ts = nan is out of range: allowed [1e-06, 1]"),
+    "v0=1e300": ("fmi2SetReal", "v0 = 1e+300 is out of range: allowed [0, 100]"),
+    "A_plus=nan": ("fmi2SetReal", "A_plus = nan is out of range: allowed (0, 1000] (not a finite number)"),
 }
 
 

@@ -190,7 +190,7 @@ def test_instances_are_reset_between_runs(built_fmus):
 
 
 @pytest.mark.parametrize("component, values, message", [
-    ("road", {"theta_constant": 0.0}, "theta_constant = 0 is out of range: allowed (0, inf)"),
+    ("road", {"theta_constant": 0.0}, "theta_constant = 0 is out of range: allowed (0, 1000]"),
     ("road", {"interpolation": 2}, "interpolation = 2 is not a known value"),
     ("actuator", {"valve": 3}, "valve = 3 is not a known value: allowed one of -2, -1, 0, 1, 2"),
     ("car", {"slip0": 1.5}, "slip0 = 1.5 is out of range: allowed [0, 1]"),

@@ -203,4 +203,4 @@ def test_negative_brake_torque_is_refused(instance):
     inst.initialize()
     with pytest.raises(FmuError) as caught:
         inst.set(Tb=-10.0)
-    assert "Tb = -10 is out of range: allowed [0, inf)" in caught.value.messages[-1]
+    assert "Tb = -10 is out of range: allowed [0, 1e+06]" in caught.value.messages[-1]

@@ -216,9 +216,9 @@ def test_the_adapter_starts_are_the_physics_defaults(fmus, model):
 
 
 @pytest.mark.parametrize("scenario, parameter, value, message", [
-    ("thesis-open-loop-ch5", "R", 0.0, "R = 0 is out of range: allowed (0, inf)"),
-    ("thesis-open-loop-ch5", "v_eps", -0.1, "v_eps = -0.1 is out of range: allowed (0, inf)"),
-    ("thesis-open-loop", "R", -0.3, "R = -0.3 is out of range: allowed (0, inf)"),
+    ("thesis-open-loop-ch5", "R", 0.0, "R = 0 is out of range: allowed [0.05, 5]"),
+    ("thesis-open-loop-ch5", "v_eps", -0.1, "v_eps = -0.1 is out of range: allowed (0, 10]"),
+    ("thesis-open-loop", "R", -0.3, "R = -0.3 is out of range: allowed [0.05, 5]"),
     ("panic-dry", "load_distribution", 2, "load_distribution = 2 is not a known value"),
     ("simulink-absbrake", "table", "0 0; 0.5 -1", "table mu = -1 is out of range: allowed [0, inf)"),
     ("thesis-open-loop-ch5", "mu_c", 0.9, "mu_c = 0.9 is out of range: allowed (0, mu_s]"),

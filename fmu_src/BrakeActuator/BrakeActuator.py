@@ -21,14 +21,16 @@ class BrakeActuator(ModelSlave):
     # the page's plot: a 20 ms lag and a release limit the command's fall exceeds (the defaults pass it on)
     EXAMPLE_PARAMETERS = {"tau": 0.02, "rate_release": 1500.0}
     VARIABLES = (
-        Var("Tb_cmd", "input", start=1500.0, unit="N.m", description="commanded brake torque (torque mode)"),
+        Var("Tb_cmd", "input", lo=-1e6, hi=1e6,
+            start=1500.0, unit="N.m", description="commanded brake torque (torque mode)"),
         Var("valve", "input", type="Integer", start=0, choices=actuator.VALVE_STATES,
             description="valve state (valve mode): -2 fast dump, -1 slow dump, 0 hold, 1 slow build, 2 fast build"),
-        Var("Tb_driver", "input", start=1500.0, unit="N.m", lo=0.0,
+        Var("Tb_driver", "input", lo=0.0, hi=1e6, start=1500.0, unit="N.m",
             description="driver's demand; in modulating use the output never exceeds it"),
         Var("Tb", "output", unit="N.m", depends=("Tb_cmd", "Tb_driver"), description="brake torque at the wheel"),
         Var("p", "output", unit="bar", depends=("Tb_cmd", "Tb_driver"), description="wheel-cylinder pressure Tb/K_p"),
-        Var("mode", "parameter", type="Integer", start=0, description="0 torque (lag), 1 valve modulator"),
+        Var("mode", "parameter", type="Integer", choices=(0, 1), start=0,
+            description="0 torque (lag), 1 valve modulator"),
         Var("tau", "parameter", start=0.0, unit="s", description="lag time constant (0: no lag)"),
         Var("rate_apply", "parameter", start=0.0, unit="N.m/s", description="apply rate limit (0: unlimited)"),
         Var("rate_release", "parameter", start=0.0, unit="N.m/s", description="release rate limit (0: unlimited)"),

@@ -20,9 +20,10 @@ class LuGreDistributedTire(TireSlave):
         *GEOMETRY_PARAMETERS,
         *LUGRE_PARAMETERS,
         PATCH_EDGES,
-        Var("n_cells", "parameter", type="Integer", start=_DEFAULTS["n_cells"],
+        Var("n_cells", "parameter", type="Integer", lo=1, hi=lugre_distributed.N_CELLS_MAX,
+            start=_DEFAULTS["n_cells"],
             description="N, cells along the contact patch (>= 1)"),
-        Var("load_distribution", "parameter", type="Integer", start=_DEFAULTS["load_distribution"],
+        Var("load_distribution", "parameter", type="Integer", choices=(0, 1), start=_DEFAULTS["load_distribution"],
             description="normal load along the patch: 0 = uniform (thesis), 1 = parabolic"),
         Var("start_in_steady_state", "parameter", type="Boolean", start=_DEFAULTS["start_in_steady_state"],
             description="start the field at its steady state for the initial inputs (a rolling wheel: 0); "

@@ -33,7 +33,7 @@ class PIController(SampledController):
         Var("Tb_max", "parameter", start=4000.0, unit="N.m", description="largest command (autonomous use)"),
         Var("theta_hat", "parameter", start=_D["theta_hat"], unit="1",
             description="the road factor the controller believes in (its lambda* model), not the road's"),
-        Var("patch_edges", "parameter", type="Integer", start=_D["patch_edges"],
+        Var("patch_edges", "parameter", type="Integer", choices=(1, 2), start=_D["patch_edges"],
             description="the lambda* curve: 2 = eq. 3.4.11 (Table 4.3), 1 = Appendix C's (as coded)"),
         *CONTROLLER_LUGRE_PARAMETERS,
     )

@@ -25,9 +25,10 @@ class QuarterCar(ModelSlave):
     # consistent car), so the wheel slows faster than the car and the braking slip grows, to about 20 %
     EXAMPLE_INPUTS = {"Tb": 900.0, "Fx": -2000.0}
     VARIABLES = (
-        Var("Fx", "input", start=0.0, unit="N", description="longitudinal tire force on the car, ISO sign "
+        Var("Fx", "input", lo=-1e7, hi=1e7,
+            start=0.0, unit="N", description="longitudinal tire force on the car, ISO sign "
             "(negative when braking)"),
-        Var("Tb", "input", start=0.0, unit="N.m", lo=0.0, description="brake torque magnitude (>= 0), "
+        Var("Tb", "input", lo=0.0, hi=1e6, start=0.0, unit="N.m", description="brake torque magnitude (>= 0), "
             "a friction torque opposing the wheel's rotation"),
         Var("v", "output", unit="m/s", depends=(), description="vehicle (wheel-centre) speed"),
         Var("omega", "output", unit="rad/s", depends=(), description="wheel angular speed (>= 0)"),
@@ -44,14 +45,14 @@ class QuarterCar(ModelSlave):
         Var("g", "parameter", start=_D["g"], unit="m/s2", description="gravitational acceleration"),
         Var("Ca", "parameter", start=_D["Ca"], unit="kg/m",
             description="drag coefficient: F_a = Ca v|v| (rho/2 C_d A_f per wheel)"),
-        Var("rolling", "parameter", type="Integer", start=_D["rolling"],
+        Var("rolling", "parameter", type="Integer", choices=(0, 1, 2), start=_D["rolling"],
             description="rolling resistance: 0 none, 1 eq. 4.5 (with /100 and Fz), 2 Appendix C as coded"),
         Var("f0", "parameter", start=_D["f0"], unit="1", description="rolling resistance basic coefficient"),
         Var("fs", "parameter", start=_D["fs"], unit="1", description="rolling resistance speed coefficient"),
         Var("K_mph", "parameter", start=_D["K_mph"], unit="1",
             description="speed conversion of eq. 4.5, mph per m/s"),
         Var("m_eq", "parameter", start=_D["m_eq"], unit="kg", description="load-transfer mass: Fz = m g - axle m_eq ax"),
-        Var("axle", "parameter", type="Integer", start=_D["axle"],
+        Var("axle", "parameter", type="Integer", choices=(-1, 0, 1), start=_D["axle"],
             description="load transfer: 1 front wheel (load rises when braking), -1 rear, 0 none (2-DOF)"),
         Var("load_share", "parameter", start=_D["load_share"], unit="1",
             description="share of m g on this wheel: 1 for a quarter car (0.25 in MathWorks' ABS example)"),

@@ -20,7 +20,7 @@ class Road(ModelSlave):
     # the page's plot: dry asphalt, then ice from 15 m on (the default road is one constant theta)
     EXAMPLE_PARAMETERS = {"table": "0 1; 15 8"}
     VARIABLES = (
-        Var("x", "input", start=0.0, unit="m", description="position along the road"),
+        Var("x", "input", lo=-1e7, hi=1e7, start=0.0, unit="m", description="position along the road"),
         Var("theta", "output", unit="1", depends=("x",), description="road factor at x"),
         Var("preset", "parameter", type="String", start=road.Road.DEFAULT_PRESET,
             description="surface: " + ", ".join(f"{k} (theta {v[0]:g}, peak mu ~{v[1]:g})"
@@ -29,6 +29,6 @@ class Road(ModelSlave):
             description="theta everywhere, when no table is given"),
         Var("table", "parameter", type="String", start="",
             description="position -> theta table 'x0 theta0; x1 theta1; ...' [m, 1]; empty: constant"),
-        Var("interpolation", "parameter", type="Integer", start=0,
+        Var("interpolation", "parameter", type="Integer", choices=(0, 1), start=0,
             description="between table rows: 0 hold the previous value (steps), 1 linear"),
     )

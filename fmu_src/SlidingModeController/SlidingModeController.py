@@ -44,7 +44,7 @@ class SlidingModeController(SampledController):
             description="viscous wheel resistance of eq. 5.1 (0 in the code)"),
         Var("theta_hat", "parameter", start=_D["theta_hat"], unit="1",
             description="road factor of the controller's lambda_max (Appendix D: 1, while its plant has 0.6)"),
-        Var("patch_edges", "parameter", type="Integer", start=_D["patch_edges"],
+        Var("patch_edges", "parameter", type="Integer", choices=(1, 2), start=_D["patch_edges"],
             description="the lambda_max curve: 2 = eq. 3.4.11 (Appendix D), 1 = Appendix C's"),
         *CONTROLLER_LUGRE_PARAMETERS,
     )

@@ -43,12 +43,13 @@ def controller_inputs(z: bool = False, **descriptions: str) -> tuple[Var, ...]:
     """The role's inputs; ``descriptions`` {port: text} for a controller that uses a port its own way."""
     text = {**INPUT_DESCRIPTIONS, **descriptions}
     ports = (
-        Var("omega", "input", start=(1.0 - 0.1) * 20.0 / 0.326, unit="rad/s", description=text["omega"]),
-        Var("v", "input", start=20.0, unit="m/s", description=text["v"]),
-        Var("Tb_driver", "input", start=2000.0, unit="N.m", lo=0.0, description=text["Tb_driver"]),
+        Var("omega", "input", lo=-1e4, hi=1e4,
+            start=(1.0 - 0.1) * 20.0 / 0.326, unit="rad/s", description=text["omega"]),
+        Var("v", "input", lo=-100.0, hi=100.0, start=20.0, unit="m/s", description=text["v"]),
+        Var("Tb_driver", "input", lo=0.0, hi=1e6, start=2000.0, unit="N.m", description=text["Tb_driver"]),
     )
     if z:
-        ports += (Var("z", "input", start=0.0, unit="m",
+        ports += (Var("z", "input", lo=-1.0, hi=1.0, start=0.0, unit="m",
                       description="the tire's bristle deflection (assumed measurable, as the thesis does)"),)
     return ports
 

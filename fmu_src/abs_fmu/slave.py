@@ -6,9 +6,11 @@ hooks: ``build_model`` (validate the parameters, return what the physics
 needs), ``initialize_state``, ``advance`` (one communication step) and
 ``output_value``. This base class maps them onto FMI 2.0:
 
-* inputs are range-checked when set; outputs are computed when read, from the
-  current inputs and state, so the direct feedthrough declared in
-  ModelStructure is real;
+* inputs and parameters are range-checked when set: every Real one has a finite,
+  physical range (``Var.lo``/``hi``, also modelDescription.xml's min/max), so a
+  refused value makes the set call fail and the old value stays; outputs are
+  computed when read, from the current inputs and state, so the direct feedthrough
+  declared in ModelStructure is real; a Real output that is not finite is an error;
 * parameters are "fixed": settable until exitInitializationMode. A ``preset``
   string parameter (where a model has presets) selects a named set; parameters
   left at their default start value take the preset's value, parameters the
@@ -16,7 +18,8 @@ needs), ``initialize_state``, ``advance`` (one communication step) and
 * user mistakes are logged with status fmi2Error and a one-line message naming
   the variable, its value and the allowed range. The FMU's binary (the shim in
   ``shim/``) then returns fmi2Error from that FMI call. No Python exception
-  escapes: pythonfmu would turn it into fmi2Fatal;
+  escapes any method pythonfmu calls (``_TOTAL``): pythonfmu would turn it into
+  fmi2Fatal and a destroyed instance;
 * time arguments no step can have are refused the same way, and change nothing: a startTime
   that is not finite and >= 0, a doStep whose t is not finite, >= 0 and where the previous step
   ended, whose h is not finite and > 0, or that would take more than MAX_SUBSTEPS internal
@@ -24,8 +27,9 @@ needs), ``initialize_state``, ``advance`` (one communication step) and
 * the FMU state (for fmi2Get/SetFMUstate and serialisation) is the parameter and
   input values plus the model's internal state, as plain JSON-able data.
 
-Messages must not rely on printf formatting: '%' is escaped (FMI 2.0 passes
-log messages as format strings).
+Messages are logged literally, '%' included: the shim forwards each one to the
+host's logger as the argument of a "%s" format (FMI 2.0 passes log messages as
+format strings), so this slave and that shim go together.
 """
 
 from __future__ import annotations
@@ -43,7 +47,8 @@ from typing import Any
 from pythonfmu import Boolean, Fmi2Causality, Fmi2Slave, Fmi2Variability, Integer, Real, String
 from pythonfmu.enums import Fmi2Status
 
-from abs_physics.errors import ParameterError, require_choice, require_range
+from abs_physics.bounds import PARAMETERS
+from abs_physics.errors import ParameterError, interval, require_choice, require_range
 from abs_physics.model import MAX_SUBSTEPS
 from abs_physics.presets import apply_preset
 
@@ -226,8 +231,13 @@ class Var:
               (ModelStructure/Outputs); () for none, e.g. a state
     initial_depends : inputs it reads at initialisation if they differ from
               ``depends`` (ModelStructure/InitialUnknowns; parameters are added)
-    lo, hi  : for inputs, the allowed range checked when the input is set
-    choices : for inputs, the allowed values checked when the input is set (an Integer's states)
+    lo, hi  : for inputs and parameters, the allowed range, checked when the variable is set (and
+              written as min/max into modelDescription.xml); ``lo_open``/``hi_open`` exclude the
+              bound. Every Real input and parameter has a finite range: a physical bound, so that no
+              value of absurd magnitude reaches the physics (issue 11). A Real parameter's range is
+              ``abs_physics.bounds.PARAMETERS``'s (the physics checks the same in ``from_values``);
+              relations between parameters are the physics' to check
+    choices : for inputs and parameters, the allowed values, checked when set (an Integer's states)
     """
 
     name: str
@@ -241,6 +251,7 @@ class Var:
     lo: float | None = None
     hi: float | None = None
     lo_open: bool = False
+    hi_open: bool = False
     choices: tuple | None = None
 
     def __post_init__(self):
@@ -248,6 +259,41 @@ class Var:
             raise ValueError(f"bad variable declaration {self}")
         if self.kind == "output" and self.depends is None:
             raise ValueError(f"output {self.name} must declare its direct dependencies")
+        bound = PARAMETERS.get(self.name)
+        if self.kind == "parameter" and self.type == "Real" and bound is not None:
+            declared = (self.lo, self.hi, self.lo_open, self.hi_open)
+            if declared not in ((None, None, False, False), tuple(vars(bound).values())):
+                raise ValueError(f"parameter {self.name}: its range is abs_physics.bounds's ({bound}), "
+                                 f"not the adapter's")
+            for field, value in vars(bound).items():  # frozen: as the constructor would have set it
+                object.__setattr__(self, field, value)
+        if self.kind in ("input", "parameter") and self.type in ("Real", "Integer") and self.choices is None:
+            if not (_finite(self.lo) and _finite(self.hi) and self.lo <= self.hi):
+                raise ValueError(f"{self.kind} {self.name} must declare a finite range lo <= hi "
+                                 f"(or choices), not {self.lo!r} .. {self.hi!r}")
+
+    def check(self, value):
+        """``value`` if this input or parameter may take it, else ParameterError naming the range. The
+        comparisons are written so that NaN fails them (require_range refuses non-finite values)."""
+        if self.type in ("Real", "Integer") and self.choices is None:
+            value = require_range(self.name, value, self.lo, self.hi, lo_open=self.lo_open,
+                                  hi_open=self.hi_open)
+        if self.type == "Integer":
+            value = int(value)
+        if self.choices is not None:
+            require_choice(self.name, value, self.choices)
+        if self.type == "String" and not len(value) <= STRING_MAX_LENGTH:
+            raise ParameterError(f"length of {self.name}", len(value), f"[0, {STRING_MAX_LENGTH}] characters")
+        return value
+
+    @property
+    def allowed(self) -> str | None:
+        """The allowed values as the messages write them ("[0, 100]", "one of 1, 2"), or None."""
+        if self.choices is not None:
+            return "one of " + ", ".join(str(c) for c in self.choices)
+        if self.lo is None and self.hi is None:
+            return None
+        return interval(self.lo, self.hi, self.lo_open, self.hi_open)
 
     @property
     def init_depends(self) -> tuple[str, ...]:
@@ -345,25 +391,24 @@ class AbsSlave(Fmi2Slave):
 
     def _set_input(self, var: Var, value) -> None:
         try:
-            if var.type == "Real":
-                value = require_range(var.name, value, var.lo, var.hi, lo_open=var.lo_open)
-            if var.choices is not None:
-                require_choice(var.name, value, var.choices)
-            setattr(self, var.name, value)
+            setattr(self, var.name, var.check(value))
         except ParameterError as err:
             self._error(str(err))
 
     def _set_parameter(self, var: Var, value) -> None:
+        """Set a parameter if its value is in its range (checked now: the set call fails and the old
+        value stays); relations between parameters are checked when the model is built."""
         if self._initialised:
             self._error(f"{var.name} is a fixed parameter: it can only be set before "
                         f"exitInitializationMode (value {value!r} ignored)")
             return
-        if var.name == "preset":
-            try:
+        try:
+            value = var.check(value)
+            if var.name == "preset":
                 require_choice("preset", value, tuple(self.PRESETS))
-            except ParameterError as err:
-                self._error(str(err))
-                return
+        except ParameterError as err:
+            self._error(str(err))
+            return
         self._raw[var.name] = value
         self._model = None
 
@@ -556,10 +601,11 @@ class AbsSlave(Fmi2Slave):
         if set(state["raw"]) != set(self._raw) or set(state["inputs"]) != set(inputs):
             raise ParameterError("FMU state", "?", "a state saved by this model",
                                  problem="is another model's (its parameters or inputs differ)")
-        for name, value in state["inputs"].items():
-            var = inputs[name]
-            if var.type == "Real":
-                require_range(f"{name} in the FMU state", value, var.lo, var.hi, lo_open=var.lo_open)
+        variables = {v.name: v for v in self.VARIABLES}
+        for name, value in (*state["inputs"].items(), *state["raw"].items()):
+            if variables[name].type == "Real":
+                require_range(f"{name} in the FMU state", value, variables[name].lo, variables[name].hi,
+                              lo_open=variables[name].lo_open, hi_open=variables[name].hi_open)
         return state
 
     def _apply_state(self, state: dict) -> None:
@@ -622,6 +668,10 @@ def _drop_duplicate_path(resources) -> None:
     (PySlaveInstance.cpp ctor): keep one entry, so that sys.path does not grow with every instance."""
     if isinstance(resources, str) and sys.path.count(resources) > 1:
         sys.path.remove(resources)  # the first: the one just inserted at 0
+
+
+def _finite(x) -> bool:
+    return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
 
 
 def _variability(var: Var):

@@ -34,13 +34,13 @@ def tire_ports(mu_depends=("v", "omega", "theta"), z_initial=()) -> tuple[Var, .
     """
     fx_depends = tuple(dict.fromkeys(mu_depends + ("Fz",)))
     return (
-        Var("v", "input", start=START_SPEED, unit="m/s",
+        Var("v", "input", lo=-100.0, hi=100.0, start=START_SPEED, unit="m/s",
             description="wheel-centre speed over ground, x forward"),
-        Var("omega", "input", start=(1.0 - START_SLIP) * START_SPEED / WHEEL_RADIUS, unit="rad/s",
-            description="wheel angular speed, positive rolling forward"),
-        Var("Fz", "input", start=QUARTER_CAR_LOAD, unit="N", lo=0.0,
+        Var("omega", "input", lo=-1e4, hi=1e4, start=(1.0 - START_SLIP) * START_SPEED / WHEEL_RADIUS,
+            unit="rad/s", description="wheel angular speed, positive rolling forward"),
+        Var("Fz", "input", lo=0.0, hi=1e7, start=QUARTER_CAR_LOAD, unit="N",
             description="normal load on the tire (>= 0)"),
-        Var("theta", "input", start=1.0, unit="1", lo=0.0, lo_open=True,
+        Var("theta", "input", lo=0.0, hi=1e3, lo_open=True, start=1.0, unit="1",
             description="road factor (Canudas-de-Wit): 1 nominal, larger is slipperier"),
         Var("Fx", "output", unit="N", depends=fx_depends,
             description="longitudinal tire force, ISO 8855 sign (negative when braking)"),
@@ -96,7 +96,7 @@ CONTROLLER_LUGRE_PARAMETERS = tuple(dataclasses.replace(v, description=f"{v.desc
                                     for v in LUGRE_MODEL_PARAMETERS)
 
 PATCH_EDGES = Var(
-    "patch_edges", "parameter", type="Integer", start=_LUGRE_DEFAULTS["patch_edges"],
+    "patch_edges", "parameter", type="Integer", choices=(1, 2), start=_LUGRE_DEFAULTS["patch_edges"],
     description="patch edges where bristles enter undeflected: 2 = eq. 3.4.3/3.4.11 (thesis), "
                 "1 = leading edge only (Appendix C's curve)")
 

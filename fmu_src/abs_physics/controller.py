@@ -15,13 +15,9 @@ from __future__ import annotations
 
 from typing import ClassVar
 
+from .bounds import TS_MAX, TS_MIN
 from .errors import require_range
 from .model import Model
-
-#: the sample times a controller accepts [s]: 1 us to 1 s. The bound below keeps the number of samples
-#: per communication step finite and small (Ts = 1e-300 would never end a step); no ABS samples slower
-#: than 1 s
-TS_MIN, TS_MAX = 1e-6, 1.0
 
 
 def require_sample_period(Ts: float) -> float:

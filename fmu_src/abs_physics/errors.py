@@ -30,7 +30,7 @@ def _show(value: object) -> str:
     return repr(value) if isinstance(value, str) else str(value)
 
 
-def _interval(lo: float | None, hi: float | None, lo_open: bool, hi_open: bool) -> str:
+def interval(lo: float | None, hi: float | None, lo_open: bool, hi_open: bool) -> str:
     left = "(" if (lo is None or lo_open) else "["
     right = ")" if (hi is None or hi_open) else "]"
     lo_txt = "-inf" if lo is None else f"{lo:g}"
@@ -53,7 +53,7 @@ def require_range(
     ``lo_open``/``hi_open`` make the bound exclusive. NaN and infinities are
     always rejected: no model here is defined on them.
     """
-    allowed = _interval(lo, hi, lo_open, hi_open)
+    allowed = interval(lo, hi, lo_open, hi_open)
     try:
         x = float(value)
     except (TypeError, ValueError):

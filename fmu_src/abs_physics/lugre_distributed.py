@@ -43,6 +43,8 @@ from .presets import DEFAULT_LUGRE_PRESET, LUGRE_PRESETS, lugre_params
 from .tire import Tire
 
 LOAD_DISTRIBUTIONS = {0: "uniform", 1: "parabolic"}
+#: the most patch cells: the state, its memory and each step's work grow with N (thesis: 50)
+N_CELLS_MAX = 10_000
 
 
 @dataclass(frozen=True)
@@ -70,9 +72,9 @@ class PatchGrid:
 
 def patch_grid(n_cells: int, L: float, edges: int = 2, load: int = 0) -> PatchGrid:
     """Build the patch discretisation; raises ParameterError on a bad N, L, edges or load."""
-    require_range("n_cells", n_cells, 1, None)
+    require_range("n_cells", n_cells, 1, N_CELLS_MAX, why="the state has one value per cell")
     if int(n_cells) != n_cells:
-        raise ParameterError("n_cells", n_cells, "whole numbers >= 1")
+        raise ParameterError("n_cells", n_cells, f"whole numbers in [1, {N_CELLS_MAX}]")
     n = int(n_cells)
     require_range("L", L, 0.0, None, lo_open=True)
     require_choice("patch_edges", edges, (1, 2))

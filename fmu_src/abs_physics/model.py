@@ -22,8 +22,11 @@ The one registration of a model is ``registry.MODELS``.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from typing import Any, Callable, ClassVar, Mapping
+
+from .bounds import check_parameters
 
 Inputs = Mapping[str, Any]
 
@@ -65,9 +68,17 @@ class Model:
     #: discrete updates at t0 + k sample_period (controllers); None: none
     sample_period: float | None = None
 
+    def __init_subclass__(cls, **kwargs):
+        super().__init_subclass__(**kwargs)
+        own = cls.__dict__.get("from_values")
+        if isinstance(own, classmethod):
+            cls.from_values = classmethod(_in_bounds_first(own.__func__))
+
     @classmethod
     def from_values(cls, values: dict) -> "Model":
-        """The model for the effective parameter values; ParameterError naming a refused one."""
+        """The model for the effective parameter values; ParameterError naming a refused one. Every
+        model's checks its values against ``bounds.PARAMETERS`` first (unless called with
+        ``check=False``, as curve fitting does), then its own relations."""
         raise NotImplementedError
 
     def initial(self, u: Inputs) -> list[float]:
@@ -105,3 +116,14 @@ class Model:
     def breakpoints(self) -> list[float]:
         """Times where an output is not smooth in t (the reference restarts its integration there)."""
         return []
+
+
+def _in_bounds_first(from_values):
+    """``from_values`` that first refuses a value outside its name's physical range (bounds.py), so that
+    every engine refuses what the FMUs refuse when the parameter is set."""
+    @functools.wraps(from_values)
+    def checked(cls, values, *args, **kwargs):
+        if kwargs.get("check", True):
+            check_parameters(values)
+        return from_values(cls, values, *args, **kwargs)
+    return checked

@@ -26,14 +26,13 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, fields
 
+from .bounds import V0_MAX
 from .errors import ParameterError, require_choice, require_range
 from .model import MAX_SUBSTEPS, Event, Model
 from .presets import DEFAULT_QUARTER_CAR_PRESET, QUARTER_CAR_PRESETS
 
 #: the longest RK4 sub-step of ``step`` [s]
 SUBSTEP = 1e-3
-#: the largest initial speed [m/s] (360 km/h: no road vehicle is faster; 1e300 would overflow)
-V0_MAX = 100.0
 
 ROLLING_NONE, ROLLING_EQ_4_5, ROLLING_AS_CODED = 0, 1, 2
 AXLE_NONE, AXLE_FRONT, AXLE_REAR = 0, 1, -1

@@ -2,8 +2,8 @@
 
 Every ``fmu_src/<Model>/README.md`` holds a block between
 ``<!-- variables:begin -->`` and ``<!-- variables:end -->`` generated from the
-slave's ``VARIABLES``: ports and parameters with units, defaults and
-descriptions. ``python -m abs_cosim.apps.readme`` rewrites the blocks; the tests
+slave's ``VARIABLES``: ports and parameters with units, defaults, the range a
+setter accepts and descriptions. ``python -m abs_cosim.apps.readme`` rewrites the blocks; the tests
 check they are current.
 """
 
@@ -46,9 +46,9 @@ def variable_tables(model: str) -> str:
                       f"{_cell(v.description)} |" for v in rows]
         else:
             head = "start" if kind == "input" else "default"
-            lines += [f"| name | type | unit | {head} | description |", "|---|---|---|---|---|"]
-            lines += [f"| `{v.name}` | {v.type} | {v.unit or ''} | {_fmt(v.start)} | {_cell(v.description)} |"
-                      for v in rows]
+            lines += [f"| name | type | unit | {head} | allowed | description |", "|---|---|---|---|---|---|"]
+            lines += [f"| `{v.name}` | {v.type} | {v.unit or ''} | {_fmt(v.start)} | {_cell(v.allowed or '')} | "
+                      f"{_cell(v.description)} |" for v in rows]
         lines.append("")
     return "\n".join(lines).rstrip() + "\n"
 

@@ -87,6 +87,7 @@ def complete(xml_text: bytes, variables, *, guid: str, generation_tool: str,
         typed = sv.find("Real")
         if typed is not None and var.start is not None and var.kind in ("input", "parameter"):
             typed.set("start", repr(float(var.start)))  # round-trips exactly (pythonfmu writes 16 digits)
+        _set_range(sv, var)
         if typed is not None and var.unit:
             if var.unit not in UNITS:
                 raise ValueError(f"{var.name}: unit {var.unit!r} is not in model_description.UNITS")
@@ -97,6 +98,23 @@ def complete(xml_text: bytes, variables, *, guid: str, generation_tool: str,
     _replace(root, "UnitDefinitions", _unit_definitions(used_units))
     _replace(root, "ModelStructure", _model_structure(variables, index))
     return b'<?xml version="1.0" encoding="UTF-8"?>\n' + _pretty(root)
+
+
+def _set_range(sv: ET.Element, var) -> None:
+    """min/max of an input or parameter: the range its setter checks (``Var.lo``/``hi``, or the smallest
+    and largest of its ``choices``). FMI's bounds are inclusive; an open bound (``lo_open``) is still
+    refused by the setter."""
+    typed = sv.find("Real")
+    kind = float
+    if typed is None:
+        typed, kind = sv.find("Integer"), int
+    if typed is None or var.kind not in ("input", "parameter"):
+        return
+    lo, hi = (min(var.choices), max(var.choices)) if var.choices is not None else (var.lo, var.hi)
+    if lo is not None:
+        typed.set("min", repr(kind(lo)))
+    if hi is not None:
+        typed.set("max", repr(kind(hi)))
 
 
 def _unit_definitions(names) -> ET.Element:

@@ -16,7 +16,8 @@ class FaultyDriver(AbsSlave):
     VARIABLES = (
         Var("Tb_driver", "output", unit="N.m", depends=(), description="brake torque demand"),
         Var("level", "parameter", start=1000.0, unit="N.m", description="constant demand"),
-        Var("fail_at", "parameter", start=0.5, unit="s", description="doStep fails from this time on"),
+        Var("fail_at", "parameter", start=0.5, unit="s", lo=0.0, hi=1e4,
+            description="doStep fails from this time on"),
     )
 
     def build_model(self, values):

@@ -1,0 +1,130 @@
+"""The physical range of every Real parameter, by name: what no model here is meant for lies outside.
+
+Closed, finite ranges (issue 11): NaN, infinities and absurd magnitudes (a mass of 1e300 kg, a sample time
+of 1e-300 s) never reach the equations, where they overflow, hang a loop or go NaN without a word. The lower
+bounds are the models' own (a mass > 0); the upper ones are generous physical bounds (masses up to 1e5 kg,
+speeds up to 100 m/s, torques up to 1e6 N m). A name means the same quantity in every model that has it.
+
+``Model.from_values`` checks them for every model before its own checks (relations between parameters,
+such as mu_c <= mu_s, stay there), so the reference engine refuses what the FMUs refuse; the FMU adapters'
+variable tables take their parameters' ranges from here (abs_fmu.slave.Var), check them when a parameter is
+set and write them into modelDescription.xml as min/max.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .errors import interval, require_range
+
+#: the sample times a controller accepts [s]: 1 us to 1 s. The bound below keeps the number of samples
+#: per communication step finite and small (Ts = 1e-300 would never end a step); no ABS samples slower
+#: than 1 s
+TS_MIN, TS_MAX = 1e-6, 1.0
+#: the largest initial speed [m/s] (360 km/h: no road vehicle is faster; 1e300 would overflow)
+V0_MAX = 100.0
+
+
+@dataclass(frozen=True)
+class Bound:
+    lo: float
+    hi: float
+    lo_open: bool = False
+    hi_open: bool = False
+
+    def check(self, name: str, value) -> float:
+        return require_range(name, value, self.lo, self.hi, lo_open=self.lo_open, hi_open=self.hi_open)
+
+    def __str__(self) -> str:
+        return interval(self.lo, self.hi, self.lo_open, self.hi_open)
+
+
+PARAMETERS: dict[str, Bound] = {
+    # the quarter car (and a controller's model of it)
+    "m": Bound(1.0, 1e5),  # kg
+    "M": Bound(1.0, 1e5),  # kg
+    "J": Bound(1e-3, 1e3),  # kg.m2
+    "R": Bound(0.05, 5.0),  # m
+    "g": Bound(0.1, 100.0),  # m/s2
+    "G": Bound(0.1, 100.0),  # m/s2
+    "Ca": Bound(0.0, 100.0),  # kg/m
+    "f0": Bound(0.0, 1.0),  # 1
+    "fs": Bound(0.0, 1.0),  # 1
+    "K_mph": Bound(0.0, 10.0),  # 1
+    "m_eq": Bound(0.0, 1e5),  # kg
+    "load_share": Bound(0.0, 1.0, lo_open=True),  # 1
+    "v0": Bound(0.0, V0_MAX),  # m/s
+    "slip0": Bound(0.0, 1.0),  # 1
+    # tires
+    "v_eps": Bound(0.0, 10.0, lo_open=True),  # m/s
+    "sigma0": Bound(0.0, 1e6, lo_open=True),  # 1/m
+    "sigma1": Bound(0.0, 1e3),  # s/m
+    "sigma2": Bound(0.0, 10.0),  # s/m
+    "mu_c": Bound(0.0, 10.0, lo_open=True),  # 1
+    "mu_s": Bound(0.0, 10.0, lo_open=True),  # 1
+    "v_s": Bound(0.0, 1e3, lo_open=True),  # m/s
+    "L": Bound(0.0, 10.0, lo_open=True),  # m
+    "alpha": Bound(0.0, 2.0, lo_open=True),  # 1
+    "C": Bound(0.0, 2.0, lo_open=True),  # 1
+    "a1": Bound(-1e5, 1e5),  # 1
+    "a2": Bound(-1e5, 1e5),  # 1
+    "a3": Bound(-1e5, 1e5),  # 1
+    "a4": Bound(-1e5, 1e5),  # 1
+    "a5": Bound(-1e5, 1e5),  # 1
+    "a6": Bound(-1e5, 1e5),  # 1
+    "a7": Bound(-1e5, 1e5),  # 1
+    "a8": Bound(-1e5, 1e5),  # 1
+    # controllers
+    "Ts": Bound(TS_MIN, TS_MAX),  # s
+    "Kp": Bound(0.0, 1e8),  # N.m
+    "Ki": Bound(0.0, 1e10),  # N.m/s
+    "slip_max": Bound(0.0, 1.0, lo_open=True),  # 1
+    "Tb_max": Bound(0.0, 1e6, lo_open=True),  # N.m
+    "theta_hat": Bound(0.0, 1e3, lo_open=True),  # 1
+    "Ka": Bound(0.0, 1e8),  # 1
+    "rho1": Bound(0.0, 1e6),  # 1
+    "rho2": Bound(0.0, 1e6),  # 1
+    "delta": Bound(0.0, 100.0, lo_open=True),  # 1
+    "phi1": Bound(0.0, 1e6, lo_open=True),  # 1
+    "phi2": Bound(0.0, 1e6, lo_open=True),  # 1
+    "Pb_max": Bound(0.0, 1e8, lo_open=True),  # 1
+    "Kb": Bound(0.0, 1e6, lo_open=True),  # N.m
+    "sigma_omega": Bound(0.0, 1e4),  # N.m.s
+    "a_minus": Bound(0.0, 1e3, lo_open=True),  # m/s2
+    "a_plus": Bound(0.0, 1e3, lo_open=True),  # m/s2
+    "A_plus": Bound(0.0, 1e3, lo_open=True),  # m/s2
+    "slip_1": Bound(0.0, 1.0, lo_open=True, hi_open=True),  # 1
+    "a_ref": Bound(0.0, 1e3, lo_open=True),  # m/s2
+    "tau_f": Bound(0.0, 10.0),  # s
+    "v_off": Bound(0.0, 100.0),  # m/s
+    "slip_d": Bound(0.0, 1.0, lo_open=True, hi_open=True),  # 1
+    "k": Bound(0.0, 1e8, lo_open=True),  # N.m/s
+    "T_B": Bound(0.0, 10.0, lo_open=True),  # s
+    "P_max": Bound(0.0, 1e6, lo_open=True),  # N.m
+    "Kf": Bound(0.0, 1e4, lo_open=True),  # 1
+    # the actuator
+    "tau": Bound(0.0, 10.0),  # s
+    "rate_apply": Bound(0.0, 1e8),  # N.m/s
+    "rate_release": Bound(0.0, 1e8),  # N.m/s
+    "K_p": Bound(0.0, 1e4, lo_open=True),  # N.m/bar
+    "fast_build": Bound(0.0, 1e6),  # bar/s
+    "slow_build": Bound(0.0, 1e6, lo_open=True),  # bar/s
+    "slow_dump": Bound(0.0, 1e6, lo_open=True),  # bar/s
+    "fast_dump": Bound(0.0, 1e6),  # bar/s
+    # the driver
+    "t_start": Bound(0.0, 1e4),  # s
+    "level": Bound(0.0, 1e6),  # N.m
+    "initial": Bound(0.0, 1e6),  # N.m
+    "rise_time": Bound(0.0, 1e4),  # s
+    "rate": Bound(0.0, 1e8, lo_open=True),  # N.m/s
+    # the road
+    "theta_constant": Bound(0.0, 1e3, lo_open=True),  # 1
+}
+
+
+def check_parameters(values) -> None:
+    """ParameterError for the first value in ``values`` ({name: value}) outside its name's range."""
+    for name, value in values.items():
+        bound = PARAMETERS.get(name)
+        if bound is not None:
+            bound.check(name, value)

@@ -26,7 +26,7 @@ from pythonfmu import DefaultExperiment
 from abs_physics.errors import ParameterError
 from abs_physics.model import MAX_SUBSTEPS
 
-from .model_slave import ModelSlave
+from .model_slave import ModelSlave, finite_state
 from .slave import Var
 
 
@@ -133,7 +133,7 @@ class SampledController(ModelSlave):
         else:
             raise ParameterError("communicationStepSize", h, f"(0, {MAX_SUBSTEPS * Ts:g}] s here",
                                  f"more than {MAX_SUBSTEPS} samples of {Ts:g} s in one fmi2DoStep")
-        self._x, self._d, self.n = x, d, n
+        self._x, self._d, self.n = finite_state(x, t, h), d, n
         self._time = end
         self._outputs = None
 

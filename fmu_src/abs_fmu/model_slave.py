@@ -16,8 +16,9 @@ Before exitInitializationMode the outputs use the state the model would start fr
 from __future__ import annotations
 
 import dataclasses
+import math
 
-from abs_physics.errors import require_range
+from abs_physics.errors import ParameterError, require_range
 
 from .slave import AbsSlave
 
@@ -87,7 +88,7 @@ class ModelSlave(AbsSlave):
         return self._outputs[1][name]
 
     def advance(self, model, t, h):
-        self._x = list(model.step(t, h, self._x, self.inputs(), self._d))
+        self._x = finite_state(list(model.step(t, h, self._x, self.inputs(), self._d)), t, h)
         self._time = t + h
         self._outputs = None
 
@@ -117,3 +118,15 @@ class ModelSlave(AbsSlave):
                 d = type(template)(**d)
         self._d = d
         self._outputs = None
+
+
+def finite_state(x: list, t: float, h: float) -> list:
+    """``x``, the continuous state a step over [t, t + h] made, if every value is finite; else
+    ParameterError, before the adapter keeps it: a refused step leaves the instance as it was (after
+    the ranges are closed, a non-finite state is a model bug, never a result to step on)."""
+    for i, value in enumerate(x):
+        if not math.isfinite(value):
+            raise ParameterError(f"state x[{i}] after the step over [{t:.17g}, {t + h:.17g}]", value,
+                                 "finite values", "the step is refused: the instance is unchanged",
+                                 problem="is not finite")
+    return x

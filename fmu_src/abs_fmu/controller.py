@@ -26,7 +26,7 @@ from pythonfmu import DefaultExperiment
 from abs_physics.errors import ParameterError
 from abs_physics.model import MAX_SUBSTEPS
 
-from .model_slave import ModelSlave
+from .model_slave import ModelSlave, finite_state
 from .slave import Var
 
 
@@ -43,12 +43,13 @@ def controller_inputs(z: bool = False, **descriptions: str) -> tuple[Var, ...]:
     """The role's inputs; ``descriptions`` {port: text} for a controller that uses a port its own way."""
     text = {**INPUT_DESCRIPTIONS, **descriptions}
     ports = (
-        Var("omega", "input", start=(1.0 - 0.1) * 20.0 / 0.326, unit="rad/s", description=text["omega"]),
-        Var("v", "input", start=20.0, unit="m/s", description=text["v"]),
-        Var("Tb_driver", "input", start=2000.0, unit="N.m", lo=0.0, description=text["Tb_driver"]),
+        Var("omega", "input", lo=-1e4, hi=1e4,
+            start=(1.0 - 0.1) * 20.0 / 0.326, unit="rad/s", description=text["omega"]),
+        Var("v", "input", lo=-100.0, hi=100.0, start=20.0, unit="m/s", description=text["v"]),
+        Var("Tb_driver", "input", lo=0.0, hi=1e6, start=2000.0, unit="N.m", description=text["Tb_driver"]),
     )
     if z:
-        ports += (Var("z", "input", start=0.0, unit="m",
+        ports += (Var("z", "input", lo=-1.0, hi=1.0, start=0.0, unit="m",
                       description="the tire's bristle deflection (assumed measurable, as the thesis does)"),)
     return ports
 
@@ -132,7 +133,7 @@ class SampledController(ModelSlave):
         else:
             raise ParameterError("communicationStepSize", h, f"(0, {MAX_SUBSTEPS * Ts:g}] s here",
                                  f"more than {MAX_SUBSTEPS} samples of {Ts:g} s in one fmi2DoStep")
-        self._x, self._d, self.n = x, d, n
+        self._x, self._d, self.n = finite_state(x, t, h), d, n
         self._time = end
         self._outputs = None
 

@@ -50,11 +50,17 @@ class HostRun:
 @functools.lru_cache(maxsize=None)
 def host_executable() -> Path:
     """Compile fmi2_host.c (cached by its content) and return the executable."""
+    return c_executable(HOST_SOURCE)
+
+
+@functools.lru_cache(maxsize=None)
+def c_executable(source_file: Path) -> Path:
+    """Compile a C host beside this file (cached by its content) and return the executable."""
     import fmpy
 
-    source = HOST_SOURCE.read_bytes()
+    source = source_file.read_bytes()
     cache = Path(tempfile.gettempdir()) / f"abs-cosim-{os.getuid()}"
-    exe = cache / f"fmi2_host-{hashlib.sha256(source).hexdigest()[:12]}"
+    exe = cache / f"{source_file.stem}-{hashlib.sha256(source).hexdigest()[:12]}"
     if exe.is_file():
         return exe
     cc = os.environ.get("CC") or shutil.which("gcc") or shutil.which("cc")
@@ -63,7 +69,7 @@ def host_executable() -> Path:
     cache.mkdir(parents=True, exist_ok=True)
     partial = exe.with_suffix(f".{os.getpid()}.part")
     cmd = [cc, "-O1", "-std=c11", "-Wall", "-Wextra", f"-I{Path(fmpy.__file__).parent / 'c-code'}",
-           str(HOST_SOURCE), "-o", str(partial), "-ldl"]
+           str(source_file), "-o", str(partial), "-ldl"]
     done = subprocess.run(cmd, capture_output=True, text=True)
     if done.returncode != 0:
         raise HostError(f"compiling the C host failed:\n{done.stderr.strip()}")

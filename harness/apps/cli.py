@@ -10,6 +10,7 @@
     abs-cosim export-container SCENARIO -o FILE.fmu
     abs-cosim validate [FMU ...] [--checks LIST] [--keep DIR] [--json]
     abs-cosim validate-ssp FILE.ssp [--json]      (also: abs-cosim validate FILE.ssp)
+    abs-cosim fuzz [FMU ...] [--hosts fmpy,c] [--sequences N] [--seed S] [--page FILE.md] [--json]
     abs-cosim sweep GRID [--workers N] [--scheduler ADDR] [--out DIR] [--json]
     abs-cosim report [--out DIR] [--only PART ...] [--skip PART ...] [--quick] [--json]
 
@@ -371,6 +372,72 @@ def _validate(args) -> int:
     return 0 if all(r.passed for r in results) else 1
 
 
+def _host_list(text: str) -> tuple[str, ...]:
+    from ..conformance.fuzz import HOSTS
+
+    hosts = tuple(dict.fromkeys(text.split(",")))
+    unknown = [h for h in hosts if h not in HOSTS]
+    if unknown or not hosts:
+        raise UsageError(f"--hosts: unknown host {', '.join(unknown) or repr(text)}; allowed: {', '.join(HOSTS)}")
+    return hosts
+
+
+def _fuzz(args) -> int:
+    from ..build.builder import DEFAULT_DEST, build_all
+    from ..conformance import fuzz
+    from .fuzz_page import fuzz_page
+    from .pages import write_block
+    from .progress import progress
+
+    if args.sequences < 0:
+        raise UsageError(f"--sequences = {args.sequences}: allowed 0 (the rows only) or more")
+    if args.page and not args.page.is_file():
+        raise UsageError(f"--page {args.page}: no such page (it must hold the <!-- {fuzz.REPORT_BLOCK}:begin --> block)")
+    if args.fmus:
+        fmus = [Path(f) for f in args.fmus]
+        missing = [str(f) for f in fmus if not f.is_file()]
+        if missing:
+            raise UsageError(f"FMU not found: {', '.join(missing)}")
+    else:
+        build_all(DEFAULT_DEST, echo=None)
+        fmus = sorted(DEFAULT_DEST.glob("*.fmu"))
+        if not fmus:
+            raise UsageError(f"no FMUs in {DEFAULT_DEST}")
+    work = fuzz.work_folder()
+    targets = fuzz.open_targets(fmus, work)
+    plan = [(t, h, fuzz.rows(t), fuzz.random_units(t, args.seed, args.sequences)) for t in targets for h in args.hosts]
+    total, done = sum(len(r) + len(s) for _, _, r, s in plan), 0
+    found, failing = [], []
+    with progress("fuzz", quiet=args.json) as bar:
+        for target, host, rows, sequences in plan:
+            def step(k, n, base=done):
+                bar(base + k, total)
+            found += fuzz.outcomes(target, host, progress=step)
+            done += len(rows)
+            for run in fuzz.run_units(target, sequences, host, progress=lambda k, n, base=done: bar(base + k, total)):
+                if run.violations:
+                    failing.append((target.model, host, run))
+            done += len(sequences)
+    bad_rows = [o for o in found if o.violations]
+    if args.page:
+        write_block(args.page, fuzz.REPORT_BLOCK, fuzz_page(found, args.hosts))
+    if args.json:
+        print(json.dumps({"seed": args.seed, "sequences": args.sequences,
+                          "rows": [vars(o) for o in found],
+                          "sequences_failing": [{"model": m, "host": h, "sequence": r.unit.name,
+                                                 "violations": [str(v) for v in r.violations]}
+                                                for m, h, r in failing]}, indent=2))
+    else:
+        for o in bad_rows:
+            print(f"{o.model} ({o.host}) {o.row}: {o.violations[0]}")
+        for model, host, run in failing:
+            print(f"{model} ({host}) {run.unit.name}: {run.violations[0]}")
+        print(f"{len(found) - len(bad_rows)} of {len(found)} rows pass; "
+              f"{sum(len(s) for *_, s in plan) - len(failing)} of {sum(len(s) for *_, s in plan)} random sequences "
+              f"(seed {args.seed}) pass" + (f"; table written to {args.page}" if args.page else ""))
+    return 0 if not bad_rows and not failing else 1
+
+
 def _sweep(args) -> int:
     from ..sweep import run as sweep, grid as sweep_grid
     from .progress import progress
@@ -430,6 +497,12 @@ def out_option(default_text: str, default: Path | None = None) -> argparse.Argum
     p = argparse.ArgumentParser(add_help=False)
     p.add_argument("--out", type=Path, default=default, metavar="DIR", help=f"output folder (default: {default_text})")
     return p
+
+
+def fuzz_defaults() -> tuple[int, int]:
+    from ..conformance.fuzz import SEED, SEQUENCES
+
+    return SEQUENCES, SEED
 
 
 def make_parser() -> argparse.ArgumentParser:
@@ -535,6 +608,23 @@ def make_parser() -> argparse.ArgumentParser:
                    help="comma-separated subset of the checks")
     p.add_argument("--keep", type=Path, metavar="DIR", help="keep the cross-check folders in DIR")
     p.set_defaults(run=_validate)
+
+    p = sub.add_parser("fuzz", parents=[P["json"]], help="hostile calls on FMUs (issue 11): what each returns",
+                       description="Run issue 11's rows (unknown value references, bad URIs, illegal call "
+                                   "sequences, hostile times and values) and seeded random call sequences on the "
+                                   "given FMUs (default: all of dist/), each in a child process, in FMPy and in a C "
+                                   "host; --page writes what each FMU returns for each hostile call into a docs page. "
+                                   "Exit status 1 if any FMU crashes, hangs, returns Fatal or accepts what it must "
+                                   "refuse.")
+    p.add_argument("fmus", nargs="*", metavar="FMU", help="FMU files (default: dist/*.fmu, built if needed)")
+    p.add_argument("--hosts", type=checked("hosts", _host_list), default=("fmpy", "c"), metavar="{fmpy,c}[,...]",
+                   help="where the calls run (default both: fmpy,c)")
+    p.add_argument("--sequences", type=int, default=fuzz_defaults()[0], metavar="N",
+                   help=f"random sequences per FMU and host (default {fuzz_defaults()[0]}, ABS_FUZZ_SEQUENCES; 0: rows only)")
+    p.add_argument("--seed", type=int, default=fuzz_defaults()[1], help="the sequences' seed (default ABS_FUZZ_SEED or 11)")
+    p.add_argument("--page", type=Path, metavar="FILE.md",
+                   help="write the table of what each FMU returns into FILE.md's fuzz block (docs/importers.md)")
+    p.set_defaults(run=_fuzz)
 
     p = sub.add_parser("validate-ssp", parents=[P["json"]],
                        help="which importer of an SSP archive would see which parameter values",

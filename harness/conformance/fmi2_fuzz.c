@@ -112,6 +112,15 @@ static fmi2Component instantiate_default(Lib *l)
     return l->Instantiate("fuzz", fmi2CoSimulation, l->guid, uri, &callbacks, fmi2False, fmi2False);
 }
 
+/* A new or freed instance has no states and no serialized bytes (as the FMPy driver and the judge say). */
+static void forget_states(void)
+{
+    memset(slots, 0, sizeof(slots));
+    free(buffer);
+    buffer = NULL;
+    buffer_size = 0;
+}
+
 static int slot_of(const char *token)
 {
     int k = atoi(token);
@@ -208,7 +217,7 @@ static int run(char **tok, int ntok, char *values, size_t room)
         comp = lib.Instantiate((char *)name, (fmi2Type)atoi(tok[4]), (char *)guid, (char *)loc, &callbacks,
                                fmi2False, fmi2False);
         free(name); free(guid); free(loc);
-        memset(slots, 0, sizeof(slots));
+        forget_states();
         return comp ? 0 : -1;
     }
     if (strcmp(n, "otherState") == 0 || strcmp(n, "otherBytes") == 0) {
@@ -236,7 +245,7 @@ static int run(char **tok, int ntok, char *values, size_t room)
     if (strcmp(n, "free") == 0) {
         lib.FreeInstance(comp);
         comp = NULL;
-        memset(slots, 0, sizeof(slots));
+        forget_states();
         return 0;
     }
     if (strcmp(n, "setupExperiment") == 0)

@@ -205,7 +205,7 @@ def rows(target: Target) -> list[Unit]:
         add(f"fmi2DoStep with {label}", initialized() + [step(t0, h)] + usable(t), 4, before)
     names = {v.name: v for v in t.variables.values()}
     bad_values = [("Ts", 1e-300, "hang")] if "Ts" in names else []
-    bad_values += [(n, x, "accepted: NaN or inf outputs") for n, x in (("A_plus", math.nan), ("v0", 1e300))
+    bad_values += [(n, x, "accepted (status 0), then NaN inside or inf outputs") for n, x in (("A_plus", math.nan), ("v0", 1e300))
                    if n in names]
     if not bad_values:
         first = next((v for v in t.of("Real", "parameter")), None)
@@ -379,7 +379,10 @@ class UnitRun:
             status = {-1: "NULL", 0: "0 (OK)", 1: "1 (Warning)", 2: "2 (Discard)", 3: "3 (Error)",
                       4: "4 (Fatal)"}.get(r.status, str(r.status))
             return status
-        return self.end[0] + (f" ({self.end[1]})" if self.end and self.end[1] else "") if self.end else "not run"
+        if not self.end:
+            return "not run"
+        how = self.end[1].split(":")[0]   # "killed by SIGSEGV", without the child's last stderr lines
+        return f"{self.end[0]} ({how})" if how else self.end[0]
 
 
 def driver_command(host: str) -> tuple[list[str], dict | None]:
@@ -586,7 +589,7 @@ def report_table(found: list[RowOutcome]) -> str:
         before = next(o.before for o in found if o.row == row)
         for (returned, message, verdict), names in groups.items():
             who = "all" if len(names) == len(models) and len(models) > 1 else ", ".join(sorted(names))
-            lines.append(f"| {row} | {before} | {who} | {returned} | {_cell(message)} | {verdict} |")
+            lines.append(f"| {row} | {before} | {who} | {returned.replace('|', '/')} | {_cell(message)} | {verdict} |")
             row, before = "", ""   # the next groups of the same row
     return "\n".join(lines) + "\n"
 

@@ -171,3 +171,30 @@ def test_the_fuzz_command_writes_what_each_fmu_returns_into_the_page(built_fmus,
     assert "| fmi2Instantiate with a wrong GUID (NULL) | accepted |" in text   # the row, with issue 11's before
     t = rows[("Road", "fmi2DoStep with t going back")]
     assert t["returned"] == "3 (Error)" and "currentCommunicationPoint" in t["message"] and not t["violations"]
+
+
+def test_a_hang_is_caught_at_its_call(targets, monkeypatch):
+    """A child that stops answering (here a stand-in driver that sleeps at its second call) is killed after the
+    call timeout, and the hang is reported at that call."""
+    import sys
+
+    stand_in = ("import sys, time\nfor i, line in enumerate(l for l in sys.stdin if not l.startswith(('fmu', 'other'))):\n"
+                "    time.sleep(30 if i == 1 else 0)\n    print('R', i, 0, flush=True)\n")
+    monkeypatch.setattr(fuzz, "driver_command", lambda host: ([sys.executable, "-c", stand_in], None))
+    unit = fuzz.Unit("sleeps", [fuzz.INSTANTIATE, fuzz.setup(), Call("enterInit")])
+    run = fuzz.run_units(targets["NoABS"], [unit], "fmpy", timeout=1.0)[0]
+    assert len(run.results) == 1 and run.end[0] == "hang"
+    assert [(v.index, v.kind) for v in run.violations] == [(1, "hang")]
+
+
+def test_both_hosts_answer_alike(targets):
+    """The same script gives the same statuses and the same numbers in FMPy and in the C host."""
+    target = targets["QuarterCar"]
+    reals = tuple(str(v.vr) for v in target.of("Real"))
+    unit = fuzz.Unit("alike", fuzz.initialized() + [fuzz.step(0.0), fuzz.step(0.0), fuzz.step(1e-3, 1e6),
+                                                    fuzz.step(1e-3), Call("getReal", reals), Call("free")])
+    answers = {host: fuzz.run_units(target, [unit], host)[0].results for host in fuzz.HOSTS}
+    statuses = {host: [r.status for r in results] for host, results in answers.items()}
+    assert statuses["fmpy"] == statuses["c"] == [0, 0, 0, 0, 0, 3, 3, 0, 0, 0]
+    values = {host: [float(x) for x in results[-2].values] for host, results in answers.items()}
+    assert values["fmpy"] == values["c"] and len(values["c"]) == len(reals)

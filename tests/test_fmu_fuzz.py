@@ -198,3 +198,8 @@ def test_both_hosts_answer_alike(targets):
     assert statuses["fmpy"] == statuses["c"] == [0, 0, 0, 0, 0, 3, 3, 0, 0, 0]
     values = {host: [float(x) for x in results[-2].values] for host, results in answers.items()}
     assert values["fmpy"] == values["c"] and len(values["c"]) == len(reals)
+
+
+def test_the_judge_survives_an_fmu_that_accepts_an_unknown_reference():
+    run = INIT[:1] + [(("setReal", ("999999", real(1.0))), (0, (), [])), (("getReal", ("999999",)), (0, ("1.0",), []))]
+    assert _verdicts(run) == [(1, "accepted"), (2, "accepted")]

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import shutil
 import sys
 from pathlib import Path
 
@@ -382,6 +383,23 @@ def _host_list(text: str) -> tuple[str, ...]:
     return hosts
 
 
+def _fuzz_run(fuzz, fmus, work, args, progress):
+    """(row outcomes, failing sequences as (model, host, run), the plan) of every FMU on every host."""
+    targets = fuzz.open_targets(fmus, work)
+    plan = [(t, h, fuzz.rows(t), fuzz.random_units(t, args.seed, args.sequences)) for t in targets for h in args.hosts]
+    total, done = sum(len(r) + len(s) for _, _, r, s in plan), 0
+    found, failing = [], []
+    with progress("fuzz", quiet=args.json) as bar:
+        for target, host, rows, sequences in plan:
+            found += fuzz.outcomes(target, host, progress=lambda k, n, base=done: bar(base + k, total))
+            done += len(rows)
+            for run in fuzz.run_units(target, sequences, host, progress=lambda k, n, base=done: bar(base + k, total)):
+                if run.violations:
+                    failing.append((target.model, host, run))
+            done += len(sequences)
+    return found, failing, plan
+
+
 def _fuzz(args) -> int:
     from ..build.builder import DEFAULT_DEST, build_all
     from ..conformance import fuzz
@@ -404,20 +422,10 @@ def _fuzz(args) -> int:
         if not fmus:
             raise UsageError(f"no FMUs in {DEFAULT_DEST}")
     work = fuzz.work_folder()
-    targets = fuzz.open_targets(fmus, work)
-    plan = [(t, h, fuzz.rows(t), fuzz.random_units(t, args.seed, args.sequences)) for t in targets for h in args.hosts]
-    total, done = sum(len(r) + len(s) for _, _, r, s in plan), 0
-    found, failing = [], []
-    with progress("fuzz", quiet=args.json) as bar:
-        for target, host, rows, sequences in plan:
-            def step(k, n, base=done):
-                bar(base + k, total)
-            found += fuzz.outcomes(target, host, progress=step)
-            done += len(rows)
-            for run in fuzz.run_units(target, sequences, host, progress=lambda k, n, base=done: bar(base + k, total)):
-                if run.violations:
-                    failing.append((target.model, host, run))
-            done += len(sequences)
+    try:
+        found, failing, plan = _fuzz_run(fuzz, fmus, work, args, progress)
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
     bad_rows = [o for o in found if o.violations]
     if args.page:
         write_block(args.page, fuzz.REPORT_BLOCK, fuzz_page(found, args.hosts))

@@ -91,9 +91,9 @@ def open_target(fmu: Path, work: Path) -> Target:
     md = read_model_description(str(fmu))
     model = md.coSimulation.modelIdentifier
     folder, awkward = work / "plain" / model, work / AWKWARD_FOLDER / model
-    for d in (folder, awkward):
-        if not (d / "modelDescription.xml").is_file():
-            extract(str(fmu), str(d))
+    for d in (folder, awkward):  # always this FMU's files: a folder left from another build would lie
+        shutil.rmtree(d, ignore_errors=True)
+        extract(str(fmu), str(d))
     variables = {v.valueReference: Var(v.valueReference, v.name, v.type, v.causality, v.variability or "",
                                        _start_token(v)) for v in md.modelVariables}
     return Target(Path(fmu), model, md.guid, folder, awkward, variables)
@@ -604,10 +604,5 @@ def _cell(text_: str) -> str:
 
 
 def work_folder() -> Path:
-    path = Path(tempfile.gettempdir()) / f"abs-cosim-fuzz-{os.getuid()}"
-    path.mkdir(parents=True, exist_ok=True)
-    return path
-
-
-def clean(work: Path) -> None:
-    shutil.rmtree(work, ignore_errors=True)
+    """A new folder for one run's extracted FMUs (the caller removes it: ``shutil.rmtree``)."""
+    return Path(tempfile.mkdtemp(prefix="abs-cosim-fuzz-"))

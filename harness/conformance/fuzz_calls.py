@@ -310,8 +310,8 @@ class Judge:
         elif n == "reset":
             self._fresh(INSTANTIATED, keep_slots=True)
         elif n.startswith("set") and n[3:] in ("Real", "Integer", "Boolean", "String"):
-            for vr, v in zip(a[0::2], a[1::2]):
-                odd = self.vars[int(vr)].start != v
+            for vr, v in zip(a[0::2], a[1::2]):  # (an unknown VR the FMU wrongly accepted counts as odd)
+                odd = getattr(self.vars.get(int(vr)), "start", None) != v
                 self.tainted = self.tainted | {vr} if odd else self.tainted - {vr}
         elif n == "getState":
             self.slots[a[0]] = _Snapshot(self.states, self.t_next, self.tainted)

@@ -176,10 +176,10 @@ def rows(target: Target) -> list[Unit]:
         initialized() + [Call("deserialize", (1, text(b"not a state")))] * 5
         + [Call("getState", (0,)), Call("setState", (0,))] + usable(t), 4, "status 4, then SIGSEGV")
     if t.other:
-        add(f"fmi2SetFMUstate of a state of another FMU ({t.other.model})",
+        add("fmi2SetFMUstate of a state of another FMU (QuarterCar's; PIController's in QuarterCar)",
             initialized() + [Call("otherState", (2,)), Call("setState", (2,))] + usable(t), 5,
             "status 3, the instance half overwritten (then status 4)")
-        add(f"fmi2DeSerializeFMUstate of another FMU's ({t.other.model}) serialized state",
+        add("fmi2DeSerializeFMUstate of another FMU's serialized state (as above)",
             initialized() + [Call("otherBytes"), Call("deserialize", (1, "buffer"))] + usable(t), 5, "not tried")
     resources = t.folder / "resources"
     for label, uri, before in (("file:/PATH", "file:" + str(resources), "SIGSEGV"),
@@ -197,11 +197,11 @@ def rows(target: Target) -> list[Unit]:
     for label, args, before in hostile:
         add(f"fmi2Instantiate with {label} (NULL)", [Call("instantiate", args, MUST_REFUSE)] + initialized() + usable(t),
             0, before)
-    sampled = t.model in SUBSTEPPING[1:]
-    before_hang = "hang" if t.substepping else "status 0"
-    for label, (t0, h), before in (("h = 1e300", (0.0, 1e300), before_hang), ("h = 1e6", (0.0, 1e6), before_hang),
-                                   ("t = NaN", (math.nan, 1e-3), "hang" if sampled else "status 0"),
-                                   ("t = inf", (math.inf, 1e-3), "hang" if sampled else "status 0")):
+    # (one "before" per row, whatever the model: the report puts the FMUs of a row side by side)
+    h_before = "hang (QuarterCar and the sampled controllers), status 0 (the others)"
+    t_before = "hang (PI, SMC, RuleBasedABS, BangBangABS), status 0 (the others)"
+    for label, (t0, h), before in (("h = 1e300", (0.0, 1e300), h_before), ("h = 1e6", (0.0, 1e6), h_before),
+                                   ("t = NaN", (math.nan, 1e-3), t_before), ("t = inf", (math.inf, 1e-3), t_before)):
         add(f"fmi2DoStep with {label}", initialized() + [step(t0, h)] + usable(t), 4, before)
     names = {v.name: v for v in t.variables.values()}
     bad_values = [("Ts", 1e-300, "hang")] if "Ts" in names else []
@@ -576,26 +576,26 @@ def outcomes(target: Target, host: str = "fmpy", timeout: float = CALL_TIMEOUT, 
 
 
 def report_table(found: list[RowOutcome]) -> str:
-    """Markdown: per row, what the FMUs return (FMUs that return the same are one line) and before the fix."""
+    """Markdown: per row, what the FMUs return and before the fix. FMUs that return the same status with the
+    same verdict share a line; its message is the first FMU's (the others differ only in names, if at all)."""
     models = sorted({o.model for o in found})
     lines = ["| hostile call | before (issue 11) | FMUs | returns | first message | verdict |",
              "|---|---|---|---|---|---|"]
     for row in dict.fromkeys(o.row for o in found):
-        groups: dict[tuple, list[str]] = {}
+        groups: dict[tuple, list] = {}
         for o in found:
             if o.row == row:
-                key = (o.returned, _generic(o.message, o.model), "ok" if not o.violations else "FAILS")
-                groups.setdefault(key, []).append(o.model)
+                groups.setdefault((o.returned, "ok" if not o.violations else "FAILS"), []).append(o)
         before = next(o.before for o in found if o.row == row)
-        for (returned, message, verdict), names in groups.items():
-            who = "all" if len(names) == len(models) and len(models) > 1 else ", ".join(sorted(names))
-            lines.append(f"| {row} | {before} | {who} | {returned.replace('|', '/')} | {_cell(message)} | {verdict} |")
+        for (returned, verdict), group in groups.items():
+            names = sorted(o.model for o in group)
+            who = "all" if len(names) == len(models) and len(models) > 1 else ", ".join(names)
+            first = group[0]
+            alike = all(o.message.replace(o.model, "") == first.message.replace(first.model, "") for o in group)
+            message = _cell(first.message) + ("" if alike or not first.message else f" ({first.model})")
+            lines.append(f"| {row} | {before} | {who} | {returned.replace('|', '/')} | {message} | {verdict} |")
             row, before = "", ""   # the next groups of the same row
     return "\n".join(lines) + "\n"
-
-
-def _generic(message: str, model: str) -> str:
-    return message.replace(model, "MODEL")
 
 
 def _cell(text_: str) -> str:

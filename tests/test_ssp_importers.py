@@ -268,7 +268,7 @@ def test_plain_fmpy_panic_dry_fails_with_our_message(archives):
     assert done.returncode == 1 and "fmi2SetReal failed with status 3 (error)" in done.stderr
     lines = [ln for ln in done.stdout.splitlines() if "theta" in ln]
     assert len(lines) == 1, done.stdout
-    assert "tire.theta = 0 before the first step is out of range, allowed (0, inf) for the road factor" in lines[0]
+    assert "tire.theta = 0 before the first step is out of range, allowed (0, 1000] for the road factor" in lines[0]
     assert "FMPy's simulate_ssp starts every connector at 0.0 (this FMU starts it at 1.0)" in lines[0]
     assert "libcosim, ecospy or 'abs-cosim run FILE.ssp --engine fmpy-ssp'" in lines[0]
 

@@ -105,10 +105,10 @@ def test_strings_that_are_not_utf8_or_null_are_refused(built_fmus, model):
                                              f"{got['vr']} ({got['name']}) is not valid UTF-8"), (label, r)
     assert got["null"]["status"] == ERROR and said(got["null"]["messages"], "must not be NULL"), got["null"]
     assert got["valid"]["status"] in (0, ERROR) and not said(got["valid"]["messages"], "UTF-8"), got["valid"]
-    # printf directives in a value reach the logger as text (whether the set or the initialisation refuses
-    # it); '%%' while the slave still escapes '%' for the old shim's vsnprintf
+    # printf directives in a value reach the logger as the very text (whether the set or the initialisation
+    # refuses it): the slave logs it literally and the shim never gives it to printf as a format
     refusal = got["percent"]["messages"] + got["init"]["messages"]
-    assert any(re.search(r"%{1,2}s%{1,2}s%{1,2}n%{1,2}n%{1,2}s", m) for m in refusal), got
+    assert any("%s%s%n%n%s" in m and "%%" not in m for m in refusal), got
 
 
 # -------------------------------------------------------------------------------- 2. fmi2Instantiate

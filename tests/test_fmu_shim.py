@@ -10,7 +10,6 @@ docs/dev/issue-11-findings.md.
 from __future__ import annotations
 
 import json
-import re
 import subprocess
 import sys
 import zipfile

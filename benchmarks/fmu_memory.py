@@ -92,10 +92,20 @@ def sys_path_entries(binary: Binary) -> int:
     return sum(1 for p in sys.path if p == resources)
 
 
-def run(paths, warmup, cycles, unpooled_cycles) -> list[dict]:
+def process_warmup(binary: Binary, cycles: int) -> dict:
+    """The process's own warm-up, before anything is measured: the allocator's arenas, FMPy's and Python's
+    caches grow over the first few thousand cycles of whichever FMU comes first (2.4 MiB over about 8500
+    pooled cycles, then flat; the second FMU, measured after it, grew 0.9 MiB and the third none, on
+    2026-12-17), which would be charged to that FMU."""
+    print(f"process warm-up: {cycles} instantiate/free cycles of {binary.name}", flush=True)
+    return measure(binary.instantiate_free, 0, cycles)
+
+
+def run(paths, warmup, cycles, unpooled_cycles, warmup_cycles=0) -> tuple[list[dict], dict | None]:
     rows = []
     binaries = [Binary(p) for p in paths]
     os.environ.pop("ABS_FMU_NO_POOL", None)
+    first = process_warmup(binaries[0], warmup_cycles) if warmup_cycles and binaries else None
     for b in binaries:
         print(f"{b.name}: {cycles} instantiate/free cycles (pool)", flush=True)
         pooled = measure(b.instantiate_free, warmup, cycles)
@@ -114,7 +124,7 @@ def run(paths, warmup, cycles, unpooled_cycles) -> list[dict]:
             row["sys_path_unpooled"] = sys_path_entries(b) - before
     finally:
         os.environ.pop("ABS_FMU_NO_POOL", None)
-    return rows
+    return rows, first
 
 
 def _mib(kib: float) -> str:
@@ -162,7 +172,9 @@ def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--cycles", type=int, default=10_000)
     ap.add_argument("--unpooled-cycles", type=int, default=1000)
-    ap.add_argument("--warmup", type=int, default=200)
+    ap.add_argument("--warmup", type=int, default=200, help="unmeasured cycles before each FMU's curve")
+    ap.add_argument("--process-warmup", type=int, default=10_000,
+                    help="unmeasured instantiate/free cycles of the first FMU before anything (the process's own)")
     ap.add_argument("--fmus", default="", help="comma-separated model identifiers (default: every FMU in dist/)")
     ap.add_argument("--dist", type=Path, default=ROOT / "dist")
     ap.add_argument("--docs", type=Path, default=DOCS)
@@ -170,9 +182,11 @@ def main(argv=None) -> None:
     DOCS = args.docs
     names = [n for n in args.fmus.split(",") if n]
     paths = sorted(args.dist.glob("*.fmu")) if not names else [args.dist / f"{n}.fmu" for n in names]
-    rows = run(paths, args.warmup, args.cycles, args.unpooled_cycles)
+    rows, first = run(paths, args.warmup, args.cycles, args.unpooled_cycles, args.process_warmup)
     plot(rows)
-    body = (f"{measured()}.\n\n{args.cycles} cycles of each kind after a warm-up of {args.warmup} "
+    process = (f"First the process's own warm-up, {first['cycles']} instantiate/free cycles of {rows[0]['name']}: "
+               f"{_mib(first['growth_kib'])} MiB. Then " if first else "")
+    body = (f"{measured()}.\n\n{process}{args.cycles} cycles of each kind after a warm-up of {args.warmup} "
             f"(without the pool: {args.unpooled_cycles}), every FMU in one process, one after another:\n\n"
             f"{table(rows)}\n\n![RSS against cycles](figures/{FIGURE_NAME})")
     write_page(DOCS, "fmu-memory", body)

@@ -8,6 +8,7 @@ the FMI status, the simulation time and the FMU's own messages.
 
 from __future__ import annotations
 
+import _ctypes
 import ctypes
 import itertools
 import shutil
@@ -16,6 +17,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+import fmpy
 from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import (FMU2Slave, calloc, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
@@ -110,11 +112,25 @@ class Fmu:
             v.name: Variable(v.name, v.valueReference, v.type, v.causality, v.start, v.unit)
             for v in self.description.modelVariables
         }
+        self._binary = None
+
+    def _keep_binary_loaded(self) -> None:
+        """Hold one handle of the FMU's binary while this object lives. FMPy unloads the binary when an
+        instance is freed; our shim keeps freed instances in a pool (pythonfmu's fmi2Instantiate leaks
+        13-22 kB, its reset nothing), and that pool lives only as long as the binary stays loaded."""
+        if self._binary is None:
+            binary = Path(self._dir, "binaries", fmpy.platform, self.model_identifier + fmpy.sharedLibraryExtension)
+            if binary.is_file():
+                self._binary = ctypes.CDLL(str(binary))
 
     def instantiate(self, name: str | None = None, logging_on: bool = False) -> "Instance":
+        self._keep_binary_loaded()
         return Instance(self, name or self.model_identifier, logging_on)
 
     def close(self) -> None:
+        if self._binary is not None:  # the last handle: the shim frees its pool as it unloads
+            _ctypes.dlclose(self._binary._handle)
+            self._binary = None
         shutil.rmtree(self._dir, ignore_errors=True)
 
     def __enter__(self):

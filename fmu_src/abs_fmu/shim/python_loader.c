@@ -203,15 +203,6 @@ static int load_inner_locked(char *why, size_t why_size)
         unload_inner();
         return 0;
     }
-    /* Stay loaded until exit. FMPy's freeInstance unloads the binary (dlclose) after every
-     * fmi2FreeInstance, which would throw away pool.c's idle components, and the next load would pay
-     * pythonfmu's leaking fmi2Instantiate again (13-22 kB). Pinned, a later dlopen of the same file
-     * gets this copy back with its pool; pythonfmu's library is never unloaded anyway (its unique
-     * symbols make it NODELETE), so pinning costs only this small library per unpacked FMU folder. */
-    if (dlopen(info.dli_fname, RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE) == NULL) {
-        snprintf(why, why_size, "cannot keep %s loaded: %s", info.dli_fname, dlerror());
-        return 0;
-    }
     return 1;
 }
 

@@ -18,7 +18,7 @@ import sys
 import pytest
 
 from abs_cosim.build.builder import load_slave_class
-from abs_fmu.slave import INT32_MAX, INVALID_STATE
+from abs_fmu.total import INT32_MAX, INVALID_STATE
 from pythonfmu import Boolean, Integer, Real, String
 from pythonfmu.enums import Fmi2Status
 

@@ -18,7 +18,7 @@ needs), ``initialize_state``, ``advance`` (one communication step) and
 * user mistakes are logged with status fmi2Error and a one-line message naming
   the variable, its value and the allowed range. The FMU's binary (the shim in
   ``shim/``) then returns fmi2Error from that FMI call. No Python exception
-  escapes any method pythonfmu calls (``_TOTAL``): pythonfmu would turn it into
+  escapes any method pythonfmu calls (``TOTAL``): pythonfmu would turn it into
   fmi2Fatal and a destroyed instance;
 * time arguments no step can have are refused the same way, and change nothing: a startTime
   that is not finite and >= 0, a doStep whose t is not finite, >= 0 and where the previous step
@@ -35,10 +35,8 @@ format strings), so this slave and that shim go together.
 from __future__ import annotations
 
 import copy
-import functools
 import json
 import math
-import numbers
 import sys
 from dataclasses import dataclass
 from functools import partial
@@ -53,6 +51,7 @@ from abs_physics.model import MAX_SUBSTEPS
 from abs_physics.presets import apply_preset
 
 from . import __version__
+from .total import FILL, INVALID_STATE, TOTAL, NotRepresentable, an, as_c_value, as_type, describe, make_total
 
 #: one reference to the globals of every execution of a model file (see AbsSlave.__init_subclass__)
 _MODEL_FILE_GLOBALS: list[dict] = []
@@ -64,162 +63,8 @@ STEP_TIME_TOLERANCE = 1e-9
 _TYPES = {"Real": Real, "Integer": Integer, "Boolean": Boolean, "String": String}
 _KINDS = ("input", "output", "parameter", "local")
 
-#: the key of an FMU state that could not be made or read; fmi2SetFMUstate refuses it with the reason
-INVALID_STATE = "__invalid__"
-#: fmi2Integer is a C int: pythonfmu truncates whatever Python int it gets to 32 bits
-INT32_MIN, INT32_MAX = -2 ** 31, 2 ** 31 - 1
 #: the longest String a parameter may have (a table of some 50 000 rows): strings are parsed at build
 STRING_MAX_LENGTH = 1_000_000
-
-
-# ------------------------------------------------------------------ totality
-# pythonfmu 0.7 turns any Python exception that leaves a method it calls into fmi2Fatal *and* DECREFs the
-# instance, the class and the log queue while keeping the pointers (PySlaveInstance.cpp handle_py_exception
-# -> cleanPyObject): the host's next call is a use after free. So every method it calls is wrapped by
-# ``_total``: an exception (BaseException: a KeyboardInterrupt too) is logged as an error, which the shim
-# turns into fmi2Error, and the call returns a value of the type pythonfmu converts blindly.
-
-def _nothing(self, *args, **kwargs):
-    return None
-
-
-def _step_failed(self, *args, **kwargs):
-    return False
-
-
-def _filled(fill):
-    """The fallback of a getter: exactly one ``fill`` per value reference (pythonfmu indexes blindly)."""
-    def fallback(self, vrs=(), *args, **kwargs):
-        try:
-            return [fill] * len(vrs)
-        except BaseException:
-            return []
-    return fallback
-
-
-#: what a getter gives for a value it cannot give, by FMI type (with an error logged)
-_FILL = {"Real": math.nan, "Integer": 0, "Boolean": False, "String": ""}
-
-
-def _invalid_state(self, *args, **kwargs):
-    return {INVALID_STATE: "fmi2GetFMUstate failed (its error is logged): this is no state"}
-
-
-def _own_log_queue(self, *args, **kwargs):
-    return self.__dict__.setdefault("log_queue", [])
-
-
-#: method pythonfmu calls -> (FMI function it serves, what it returns when the method fails)
-_TOTAL = {
-    "__init__": ("fmi2Instantiate", _nothing),
-    "setup_experiment": ("fmi2SetupExperiment", _nothing),
-    "enter_initialization_mode": ("fmi2EnterInitializationMode", _nothing),
-    "exit_initialization_mode": ("fmi2ExitInitializationMode", _nothing),
-    "do_step": ("fmi2DoStep", _step_failed),
-    "terminate": ("fmi2Terminate", _nothing),
-    "get_real": ("fmi2GetReal", _filled(_FILL["Real"])),
-    "get_integer": ("fmi2GetInteger", _filled(_FILL["Integer"])),
-    "get_boolean": ("fmi2GetBoolean", _filled(_FILL["Boolean"])),
-    "get_string": ("fmi2GetString", _filled(_FILL["String"])),
-    "set_real": ("fmi2SetReal", _nothing),
-    "set_integer": ("fmi2SetInteger", _nothing),
-    "set_boolean": ("fmi2SetBoolean", _nothing),
-    "set_string": ("fmi2SetString", _nothing),
-    "_get_fmu_state": ("fmi2GetFMUstate", _invalid_state),
-    "_set_fmu_state": ("fmi2SetFMUstate", _nothing),
-    "_get_log_queue": ("the log queue", _own_log_queue),
-}
-
-
-def _total(name: str, method):
-    """``method`` made total: it never raises; a failure is logged as an error and gives the fallback."""
-    function, fallback = _TOTAL[name]
-
-    @functools.wraps(method)
-    def total(self, *args, **kwargs):
-        try:
-            broken = self.__dict__.get("_broken")
-            if broken and name not in ("__init__", "_get_log_queue"):
-                self._error(f"{function} refused: {broken}")
-                return fallback(self, *args, **kwargs)
-            return method(self, *args, **kwargs)
-        except BaseException as err:
-            _report_safely(self, function, err, broken=name == "__init__")
-            return fallback(self, *args, **kwargs)
-
-    total.__total__ = True
-    return total
-
-
-def _report_safely(slave, function: str, err: BaseException, broken: bool = False) -> None:
-    """Log ``err`` as ``function``'s error; if the instance could not be made (``broken``), every later
-    call is refused with the reason instead of running on a half-made instance."""
-    try:
-        slave.__dict__.setdefault("log_queue", [])
-        if broken:
-            slave._broken = f"the instance could not be made ({_describe(err)})"
-        slave._report(err, function)
-    except BaseException:  # reporting must not fail either; the status is lost, the instance is not
-        pass
-
-
-def _describe(err: BaseException) -> str:
-    return str(err) if isinstance(err, ParameterError) else f"internal error {type(err).__name__}: {err}"
-
-
-def _make_total(cls) -> None:
-    """Wrap every method of ``_TOTAL`` that ``cls`` itself defines (a model may override one)."""
-    for name in _TOTAL:
-        method = cls.__dict__.get(name)
-        if method is not None and not getattr(method, "__total__", False):
-            setattr(cls, name, _total(name, method))
-
-
-def _as_type(type_name: str, value):
-    """``value`` as the Python type of an FMI ``type_name``, or ParameterError: the setters' argument
-    types (pythonfmu passes the right ones; a Python caller may not)."""
-    if type_name == "Real" and isinstance(value, numbers.Real) and not isinstance(value, bool):
-        return float(value)
-    if type_name == "Integer" and isinstance(value, numbers.Integral) and not isinstance(value, bool):
-        return int(value)
-    if type_name == "Boolean" and isinstance(value, numbers.Integral) and value in (0, 1):
-        return bool(value)
-    if type_name == "String" and isinstance(value, str):
-        return value
-    raise ParameterError("value", value, _an(type_name), problem=f"is {_an(type(value).__name__)}")
-
-
-def _an(noun: str) -> str:
-    return ("an " if noun[:1] in "AEIOUaeiou" else "a ") + noun
-
-
-def _as_c_value(var, type_name: str, value):
-    """A getter's value as what pythonfmu converts to the C type without checking: float, an int of
-    32 bits, bool, or a str that encodes as UTF-8; ParameterError (and the value it can still give) if
-    the value is not one, e.g. an output that came out NaN."""
-    if type_name == "Real":
-        x = float(value)
-        if not math.isfinite(x):
-            raise _NotRepresentable(x, ParameterError(var.name, x, "finite values",
-                                                      problem="is not finite"))
-        return x
-    if type_name == "Integer":
-        n = int(value)
-        if not INT32_MIN <= n <= INT32_MAX:
-            raise _NotRepresentable(min(max(n, INT32_MIN), INT32_MAX),
-                                    ParameterError(var.name, n, f"[{INT32_MIN}, {INT32_MAX}] (fmi2Integer)"))
-        return n
-    if type_name == "Boolean":
-        return bool(value)
-    return str(value).encode("utf-8", "replace").decode("utf-8")
-
-
-class _NotRepresentable(Exception):
-    """A getter's value that is reported as an error but still returned (NaN, a clamped integer)."""
-
-    def __init__(self, value, error: ParameterError):
-        super().__init__(str(error))
-        self.value, self.error = value, error
 
 
 @dataclass(frozen=True)
@@ -314,7 +159,7 @@ class AbsSlave(Fmi2Slave):
 
     def __init_subclass__(cls, **kwargs):
         super().__init_subclass__(**kwargs)
-        _make_total(cls)
+        make_total(cls)
         # pythonfmu 0.6 executes the model file again at every instantiation and then DECREFs the module
         # dict it only borrowed (PySlaveInstance.cpp findClass; docs/dev/issue-11-findings.md section 2).
         # The functions a file defines each hold a reference to that dict and leak with their class, which
@@ -433,7 +278,7 @@ class AbsSlave(Fmi2Slave):
         return self._model
 
     # --------------------------------------------------------- FMI functions
-    # Every method here that pythonfmu calls is total (``_TOTAL``): an exception is logged as the call's
+    # Every method here that pythonfmu calls is total (``TOTAL``): an exception is logged as the call's
     # error and the call returns its fallback.
     def get_real(self, vrs):
         return self._get_values("Real", vrs)
@@ -467,40 +312,40 @@ class AbsSlave(Fmi2Slave):
         if var is None:
             raise ParameterError("value reference", vr, f"0 .. {len(self.vars) - 1}", problem="is unknown")
         if not isinstance(var, _TYPES[type_name]):
-            raise ParameterError("value reference", vr, f"{_an(type_name)} variable",
-                                 problem=f"is {var.name}, {_an(type(var).__name__)}")
+            raise ParameterError("value reference", vr, f"{an(type_name)} variable",
+                                 problem=f"is {var.name}, {an(type(var).__name__)}")
         return var
 
     def _get_values(self, type_name: str, vrs) -> list:
         """Exactly one value per reference, of the C type's Python type; a value that cannot be given
         is logged as an error and replaced by the type's fallback (NaN, 0, false, "")."""
-        fill, function = _FILL[type_name], _TOTAL["get_" + type_name.lower()][0]
+        fill, function = FILL[type_name], TOTAL["get_" + type_name.lower()][0]
         values = []
         for vr in list(vrs):
             try:
                 var = self._variable(vr, type_name)
-                values.append(_as_c_value(var, type_name, var.getter()))
-            except _NotRepresentable as bad:
+                values.append(as_c_value(var, type_name, var.getter()))
+            except NotRepresentable as bad:
                 self._error(f"{function}: {bad.error}")
                 values.append(bad.value)
             except BaseException as err:  # this value's problem: the others are still read
-                self._error(f"{function}: {_describe(err)}")
+                self._error(f"{function}: {describe(err)}")
                 values.append(fill)
         return values
 
     def _set_values(self, type_name: str, vrs, values) -> None:
         """Set each value; a refused one is logged (the setters log their own refusals) and the others
         are still set, as FMI allows."""
-        function = _TOTAL["set_" + type_name.lower()][0]
+        function = TOTAL["set_" + type_name.lower()][0]
         vrs, values = list(vrs), list(values)
         if len(vrs) != len(values):
             raise ParameterError("number of values", len(values), f"{len(vrs)}, one per value reference")
         for vr, value in zip(vrs, values):
             try:
                 var = self._variable(vr, type_name)
-                var.setter(_as_type(type_name, value))
+                var.setter(as_type(type_name, value))
             except BaseException as err:
-                self._error(f"{function}: {_describe(err)}")
+                self._error(f"{function}: {describe(err)}")
 
     def enter_initialization_mode(self):
         pass
@@ -654,13 +499,13 @@ class AbsSlave(Fmi2Slave):
 
     def _report(self, err: BaseException, function: str | None = None) -> None:
         if function is None:
-            self._error(_describe(err))
+            self._error(describe(err))
         else:
-            self._error(f"{function}: {_describe(err)}")
+            self._error(f"{function}: {describe(err)}")
 
 
 _ERROR_CATEGORY = sys.intern("logStatusError")
-_make_total(AbsSlave)
+make_total(AbsSlave)
 
 
 def _drop_duplicate_path(resources) -> None:

@@ -38,8 +38,8 @@ import copy
 import json
 import math
 import sys
+import weakref
 from dataclasses import dataclass
-from functools import partial
 from typing import Any
 
 from pythonfmu import Boolean, Fmi2Causality, Fmi2Slave, Fmi2Variability, Integer, Real, String
@@ -213,25 +213,29 @@ class AbsSlave(Fmi2Slave):
     def _register(self, var: Var) -> None:
         kind = _TYPES[var.type]
         common = dict(description=var.description or None)
+        # pythonfmu keeps each variable's getter and setter in this instance's own ``vars``: bound to self
+        # they would make every instance a reference cycle, freed only by a full garbage collection, and
+        # an FMU reset or freed 10 000 times would hold megabytes of dead instances until then
+        call = _weakly(self)
         if var.kind == "output":
             fmi_var = kind(var.name, causality=Fmi2Causality.output,
-                           variability=_variability(var), getter=partial(self._get_output, var.name),
-                           setter=partial(self._refuse, var.name, "an output"), **common)
+                           variability=_variability(var), getter=call("_get_output", var.name),
+                           setter=call("_refuse", var.name, "an output"), **common)
         elif var.kind == "local":
             fmi_var = kind(var.name, causality=Fmi2Causality.local,
-                           variability=_variability(var), getter=partial(self._get_output, var.name),
-                           setter=partial(self._refuse, var.name, "a local variable"), **common)
+                           variability=_variability(var), getter=call("_get_output", var.name),
+                           setter=call("_refuse", var.name, "a local variable"), **common)
         elif var.kind == "input":
             setattr(self, var.name, var.start)
             fmi_var = kind(var.name, causality=Fmi2Causality.input, variability=_variability(var),
-                           getter=partial(getattr, self, var.name),
-                           setter=partial(self._set_input, var), **common)
+                           getter=call("__getattribute__", var.name),
+                           setter=call("_set_input", var), **common)
         else:
             self._raw[var.name] = var.start
             fmi_var = kind(var.name, causality=Fmi2Causality.parameter,
                            variability=Fmi2Variability.fixed,
-                           getter=partial(self._get_parameter, var.name),
-                           setter=partial(self._set_parameter, var), **common)
+                           getter=call("_get_parameter", var.name),
+                           setter=call("_set_parameter", var), **common)
         self.register_variable(fmi_var)
 
     def _set_input(self, var: Var, value) -> None:
@@ -506,6 +510,18 @@ class AbsSlave(Fmi2Slave):
 
 _ERROR_CATEGORY = sys.intern("logStatusError")
 make_total(AbsSlave)
+
+
+def _weakly(slave):
+    """``call(name, *args)``: a function that calls ``slave.name(*args, *more)`` without keeping the slave
+    alive (a weak reference), for what pythonfmu stores inside the slave."""
+    ref = weakref.ref(slave)
+
+    def call(name: str, *args):
+        def bound(*more):
+            return getattr(ref(), name)(*args, *more)
+        return bound
+    return call
 
 
 def _drop_duplicate_path(resources) -> None:

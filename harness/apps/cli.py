@@ -48,6 +48,24 @@ class _Parser(argparse.ArgumentParser):
         raise UsageError(f"{message} (see '{self.prog} --help')")
 
 
+def _fmus_or_dist(given) -> list[Path]:
+    """The FMU files named on the command line (each must exist), or else every FMU of dist/, built first
+    (idempotent: what dist/ holds, current)."""
+    if given:
+        fmus = [Path(f) for f in given]
+        missing = [str(f) for f in fmus if not f.is_file()]
+        if missing:
+            raise UsageError(f"FMU not found: {', '.join(missing)}")
+        return fmus
+    from ..build.builder import DEFAULT_DEST, build_all
+
+    build_all(DEFAULT_DEST, echo=None)
+    fmus = sorted(DEFAULT_DEST.glob("*.fmu"))
+    if not fmus:
+        raise UsageError(f"no FMUs in {DEFAULT_DEST}")
+    return fmus
+
+
 def checked(name: str, check):
     """An argparse type from one of our checks (text -> value): a value it refuses is our one-line
     message (ParameterError, UsageError), not argparse's "invalid choice"."""
@@ -342,7 +360,6 @@ def _check_ssp(path: Path, as_json: bool) -> int:
 
 
 def _validate(args) -> int:
-    from ..build.builder import DEFAULT_DEST, build_all
     from ..conformance.checks import CHECKS, as_json, run_checks, table
     from .progress import progress
 
@@ -352,16 +369,7 @@ def _validate(args) -> int:
             raise UsageError("validate FILE.ssp takes one .ssp file and --json only (FMUs are checked apart)")
         return _check_ssp(Path(archives[0]), args.json)
     checks = args.checks or CHECKS
-    if args.fmus:
-        fmus = [Path(f) for f in args.fmus]
-        missing = [str(f) for f in fmus if not f.is_file()]
-        if missing:
-            raise UsageError(f"FMU not found: {', '.join(missing)}")
-    else:
-        build_all(DEFAULT_DEST, echo=None)  # idempotent: validate what dist/ holds, current
-        fmus = sorted(DEFAULT_DEST.glob("*.fmu"))
-        if not fmus:
-            raise UsageError(f"no FMUs in {DEFAULT_DEST}")
+    fmus = _fmus_or_dist(args.fmus)
     with progress("validate", quiet=args.json) as bar:
         results = run_checks(fmus, checks, work=args.keep, progress=bar)
     if args.json:
@@ -401,7 +409,6 @@ def _fuzz_run(fuzz, fmus, work, args, progress):
 
 
 def _fuzz(args) -> int:
-    from ..build.builder import DEFAULT_DEST, build_all
     from ..conformance import fuzz
     from .fuzz_page import fuzz_page
     from .pages import write_block
@@ -411,16 +418,7 @@ def _fuzz(args) -> int:
         raise UsageError(f"--sequences = {args.sequences}: allowed 0 (the rows only) or more")
     if args.page and not args.page.is_file():
         raise UsageError(f"--page {args.page}: no such page (it must hold the <!-- {fuzz.REPORT_BLOCK}:begin --> block)")
-    if args.fmus:
-        fmus = [Path(f) for f in args.fmus]
-        missing = [str(f) for f in fmus if not f.is_file()]
-        if missing:
-            raise UsageError(f"FMU not found: {', '.join(missing)}")
-    else:
-        build_all(DEFAULT_DEST, echo=None)
-        fmus = sorted(DEFAULT_DEST.glob("*.fmu"))
-        if not fmus:
-            raise UsageError(f"no FMUs in {DEFAULT_DEST}")
+    fmus = _fmus_or_dist(args.fmus)
     work = fuzz.work_folder()
     try:
         found, failing, plan = _fuzz_run(fuzz, fmus, work, args, progress)

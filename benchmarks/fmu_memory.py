@@ -96,16 +96,40 @@ def process_warmup(binary: Binary, cycles: int) -> dict:
     """The process's own warm-up, before anything is measured: the allocator's arenas, FMPy's and Python's
     caches grow over the first few thousand cycles of whichever FMU comes first (2.4 MiB over about 8500
     pooled cycles, then flat; the second FMU, measured after it, grew 0.9 MiB and the third none, on
-    2026-12-17), which would be charged to that FMU."""
+    2026-12-17, before `churn_intern_table` ran first), which would be charged to that FMU."""
     print(f"process warm-up: {cycles} instantiate/free cycles of {binary.name}", flush=True)
     return measure(binary.instantiate_free, 0, cycles)
+
+
+def churn_intern_table(insertions: int = 1 << 18) -> int:
+    """Make CPython's pending rehash of its interned-string table happen now; returns the RSS change [KiB].
+
+    CPython keeps interned strings in one dict and sizes it only when a rehash finds its free slots used
+    up. A host interns temporaries all the time (FMPy's ``pathlib.Path(...).as_uri()`` in every
+    fmi2Instantiate interns each part of the path, which is freed right after), and every such insertion
+    uses a slot. Once all FMUs' modules are imported the table holds more than a third of its size, so the
+    rehash that those insertions trigger doubles it: a one-time +0.9 MiB (malloc'd by mmap, 2^16 -> 2^17
+    slots) at whatever cycle it falls, charged to whichever FMU runs then -- BrakeActuator near its cycle
+    6800 after BangBangABS, on 2026-12-19; with the table rehashed first BrakeActuator grew 4 KiB over the
+    same 10 000 cycles. ``insertions`` temporaries, each freed at once (the same churn, all at once, with
+    the number of live strings unchanged), cover any table up to 2^18 slots."""
+    before = rss_kib()
+    for i in range(insertions):
+        sys.intern(f"abs-cosim-churn-{i}")
+    gc.collect()
+    return rss_kib() - before
 
 
 def run(paths, warmup, cycles, unpooled_cycles, warmup_cycles=0) -> tuple[list[dict], dict | None]:
     rows = []
     binaries = [Binary(p) for p in paths]
     os.environ.pop("ABS_FMU_NO_POOL", None)
+    for b in binaries:  # import every FMU's modules before the interpreter's tables are sized
+        b.instantiate_free()
+    interned = churn_intern_table()
     first = process_warmup(binaries[0], warmup_cycles) if warmup_cycles and binaries else None
+    if first is not None:
+        first["interned_kib"] = interned
     for b in binaries:
         print(f"{b.name}: {cycles} instantiate/free cycles (pool)", flush=True)
         pooled = measure(b.instantiate_free, warmup, cycles)
@@ -154,9 +178,10 @@ def plot(rows) -> None:
     fig, axes = plt.subplots(1, 3, figsize=(12, 3.4), sharey=False)
     for ax, key, title in ((axes[0], "pooled", "instantiate/free, pool"), (axes[1], "reset", "reset-and-rerun"),
                            (axes[2], "unpooled", "instantiate/free, no pool")):
-        for r in rows:
+        for i, r in enumerate(rows):  # 14 FMUs: tab20's colours, and a dash for the second ten
             n, kib = zip(*r[key]["curve"])
-            ax.plot(n, [k / 1024 for k in kib], lw=1, label=r["name"])
+            ax.plot(n, [k / 1024 for k in kib], lw=1, label=r["name"], color=plt.cm.tab20(i % 20),
+                    ls="-" if i < 10 else "--")
         ax.set_title(title, fontsize=10)
         ax.set_xlabel("cycles after the warm-up")
         ax.grid(alpha=0.3)
@@ -184,7 +209,11 @@ def main(argv=None) -> None:
     paths = sorted(args.dist.glob("*.fmu")) if not names else [args.dist / f"{n}.fmu" for n in names]
     rows, first = run(paths, args.warmup, args.cycles, args.unpooled_cycles, args.process_warmup)
     plot(rows)
-    process = (f"First the process's own warm-up, {first['cycles']} instantiate/free cycles of {rows[0]['name']}: "
+    process = (f"First one instantiate/free of every FMU (their modules imported), then a rehash of CPython's "
+               f"interned-string table forced ({_mib(first['interned_kib'])} MiB; see `churn_intern_table`: "
+               f"without it the table's one-time doubling, +0.9 MiB, falls into whichever FMU is being "
+               f"measured when the host's churn triggers it), then the process's own warm-up, "
+               f"{first['cycles']} instantiate/free cycles of {rows[0]['name']}: "
                f"{_mib(first['growth_kib'])} MiB. Then " if first else "")
     body = (f"{measured()}.\n\n{process}{args.cycles} cycles of each kind after a warm-up of {args.warmup} "
             f"(without the pool: {args.unpooled_cycles}), every FMU in one process, one after another:\n\n"

@@ -137,7 +137,9 @@ def test_the_braking_slip_is_the_one_law_bit_for_bit(monkeypatch):
     omega = rng.uniform(-150.0, 150.0, v.size)
     R, v_eps = rng.uniform(0.2, 0.5, v.size), rng.choice([0.1, 1e-3, 0.5], v.size)
     written_out = (v - R * omega) / np.maximum(np.abs(v), v_eps)
-    assert np.array_equal(slip.braking_slip(v, omega, R, v_eps), written_out)
+    assert np.array_equal(slip.braking_slip_array(v, omega, R, v_eps), written_out)
+    one_at_a_time = [slip.braking_slip(*args) for args in zip(v.tolist(), omega.tolist(), R.tolist(), v_eps.tolist())]
+    assert np.array_equal(one_at_a_time, written_out)
     calls = []
     monkeypatch.setattr(slip, "braking_slip", lambda *a: calls.append(a) or 0.3)
     s = pi.sample(pi.PIState(), 30.0, 0.9 * 30.0 / 0.326, 0.0, 0.15, AS_CODED)

@@ -65,7 +65,7 @@ def test_no_slip_keeps_the_bristles():
 def test_steady_curve_has_no_interior_peak():
     """Erratum 13: on (0, 1] at 20 m/s the largest steady |mu| sits at an end of the interval."""
     slips = np.linspace(1e-4, 1.0, 2000)
-    mu = -lugre_lumped.steady_mu(-slips * 20.0, 1.0, P)
+    mu = -lugre_lumped.steady_mu_array(-slips * 20.0, 1.0, P)
     i = int(np.argmax(mu))
     assert i in (0, slips.size - 1)
     assert np.all(np.diff(mu[: np.argmin(mu)]) < 0)  # it first falls (Stribeck), then rises (sigma2)

@@ -82,7 +82,8 @@ def test_free_rolling_gives_zero_and_small_slip_is_linear():
 def test_sign_is_odd_in_slip_velocity():
     v_r = np.linspace(-5, 5, 11)
     rim = 18.0
-    assert np.allclose(lugre_steady.steady_mu(-v_r, rim, 1.0, P), -lugre_steady.steady_mu(v_r, rim, 1.0, P))
+    assert np.allclose(lugre_steady.steady_mu_array(-v_r, rim, 1.0, P), -lugre_steady.steady_mu_array(v_r, rim, 1.0, P))
+    assert [lugre_steady.steady_mu(-x, rim, 1.0, P) for x in v_r] == [-lugre_steady.steady_mu(x, rim, 1.0, P) for x in v_r]
 
 
 def test_theta_divides_g():

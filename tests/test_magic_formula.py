@@ -46,7 +46,7 @@ def test_factors_match_hand_evaluation_at_other_loads():
 
 def test_iso_sign_and_symmetry():
     kappa = np.linspace(-1, 1, 41)
-    fx = mf.longitudinal_force(kappa, QUARTER_CAR_LOAD, 1.0, C)
+    fx = np.array([mf.longitudinal_force(k, QUARTER_CAR_LOAD, 1.0, C) for k in kappa])
     assert np.allclose(fx, -fx[::-1])
     assert np.all(fx[kappa < 0] < 0)  # braking force is negative (ISO 8855)
     assert mf.longitudinal_force(0.0, QUARTER_CAR_LOAD, 1.0, C) == 0.0

@@ -1,4 +1,9 @@
-"""Pure physics of abs-cosim: numpy/scipy functions, no FMI.
+"""Pure physics of abs-cosim: plain functions, no FMI.
+
+A law on one value (an FMU's step, a controller's sample) is plain ``math`` on Python floats; numpy
+only where arrays are real: the distributed tire's bristle field, the steady curves on grids of slip
+and speed (the ``*_array`` twins, ``braking_mu``, ``peak``), which import it when called. So every
+FMU but the distributed tire imports no numpy.
 
 Every equation of the models is written once here. Each model is one object (``model.Model``),
 defined beside its equations and registered in ``registry.MODELS``: its FMU adapter in

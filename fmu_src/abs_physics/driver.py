@@ -18,8 +18,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numpy as np
-
 from .errors import ParameterError, require_choice, require_range
 from .model import Model
 from .tables import evaluate, parse_table
@@ -27,17 +25,20 @@ from .tables import evaluate, parse_table
 PROFILES = ("step", "ramp", "fig4.2", "table")
 
 
-def fig42_breakpoints(timing: int = 1) -> tuple[np.ndarray, np.ndarray]:
+Breakpoints = tuple[tuple[float, ...], tuple[float, ...]]
+
+
+def fig42_breakpoints(timing: int = 1) -> Breakpoints:
     """Fig. 4.2's sequence; ``timing`` 1 or 2 picks the ramp start times 0.5/1.1/1.7 or 0.6/1.2/1.8 s."""
     require_choice("fig42_timing", timing, (1, 2))
     a, b, c = (0.5, 1.1, 1.7) if timing == 1 else (0.6, 1.2, 1.8)
     times = [0.0, a, a + 0.1, b, b + 0.1, c, c + 0.1]
     values = [200.0, 200.0, 2000.0, 2000.0, 0.0, 0.0, 1000.0]
-    return np.array(times), np.array(values)
+    return tuple(times), tuple(values)
 
 
 def breakpoints(profile: str, *, t_start=0.0, level=0.0, rise_time=0.0, rate=0.0, initial=0.0,
-                fig42_timing=1, table="") -> tuple[np.ndarray, np.ndarray]:
+                fig42_timing=1, table="") -> Breakpoints:
     """The demand profile as breakpoints (times [s], torques [N m]); ParameterError if ill-defined."""
     require_choice("profile", profile, PROFILES)
     if profile == "fig4.2":
@@ -52,11 +53,15 @@ def breakpoints(profile: str, *, t_start=0.0, level=0.0, rise_time=0.0, rate=0.0
     require_range("initial", initial, 0.0, None)
     if profile == "step":
         require_range("rise_time", rise_time, 0.0, None)
-        return np.array([0.0, t_start, t_start + rise_time]), np.array([initial, initial, level])
+        return _floats(0.0, t_start, t_start + rise_time), _floats(initial, initial, level)
     require_range("rate", rate, 0.0, None, lo_open=True)
     if level < initial:
         raise ParameterError("level", level, f"[initial, inf) = [{initial:g}, inf)", "a ramp rises")
-    return np.array([0.0, t_start, t_start + (level - initial) / rate]), np.array([initial, initial, level])
+    return _floats(0.0, t_start, t_start + (level - initial) / rate), _floats(initial, initial, level)
+
+
+def _floats(*values) -> tuple[float, ...]:
+    return tuple(float(v) for v in values)
 
 
 #: the parameters a profile reads besides ``profile`` (the FMU's, in ``breakpoints``' keywords)
@@ -69,8 +74,8 @@ class Driver(Model):
 
     MODEL = "Driver"
     ROLE = "driver"
-    times: np.ndarray
-    torques: np.ndarray
+    times: tuple[float, ...]
+    torques: tuple[float, ...]
 
     @classmethod
     def from_values(cls, values):

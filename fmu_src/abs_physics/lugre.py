@@ -10,9 +10,8 @@ friction.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, fields
-
-import numpy as np
 
 from .errors import ParameterError, require_range
 
@@ -65,34 +64,46 @@ class LuGreParams:
         return {f.name: getattr(self, f.name) for f in fields(self)}
 
 
-def stribeck(v_r, p: LuGreParams):
-    """g(v_r) = mu_c + (mu_s - mu_c) * exp(-|v_r / v_s|^alpha)   (eq. 3.2.1)."""
+def sign(x: float) -> float:
+    """sgn(x): 1.0, -1.0 or 0.0 (numpy's ``sign`` on one number, without numpy)."""
+    return 1.0 if x > 0.0 else -1.0 if x < 0.0 else 0.0
+
+
+def stribeck(v_r: float, p: LuGreParams) -> float:
+    """g(v_r) = mu_c + (mu_s - mu_c) * exp(-|v_r / v_s|^alpha)   (eq. 3.2.1), at one v_r."""
+    return p.mu_c + (p.mu_s - p.mu_c) * math.exp(-abs(v_r / p.v_s) ** p.alpha)
+
+
+def stribeck_array(v_r, p: LuGreParams):
+    """``stribeck`` on an array of v_r (the steady curves, evaluated on grids of slip and speed)."""
+    import numpy as np  # only the curves need arrays; the FMUs' single values do not import numpy
+
     return p.mu_c + (p.mu_s - p.mu_c) * np.exp(-np.abs(np.asarray(v_r) / p.v_s) ** p.alpha)
 
 
 def viscous(v_r, theta, p: LuGreParams):
-    """The viscous term sigma2 v_r of eq. 3.2.1 (divided by theta if the model asks for it)."""
+    """The viscous term sigma2 v_r of eq. 3.2.1 (divided by theta if the model asks for it); v_r a
+    number or an array."""
     return (p.sigma2 / theta if p.theta_scales_sigma2 else p.sigma2) * v_r
 
 
-def bristle_decay_rate(v_r, theta, p: LuGreParams):
+def bristle_decay_rate(v_r: float, theta: float, p: LuGreParams) -> float:
     """a = theta * sigma0 * |v_r| / g(v_r) [1/s]: the rate at which z relaxes (eq. 3.4.1).
 
     It reaches ~10^4 1/s at |v_r| = 30 m/s with the Table 4.2 tire, which is
     why every z update below is an exact exponential rather than an explicit
     integration step.
     """
-    return theta * p.sigma0 * np.abs(v_r) / stribeck(v_r, p)
+    return theta * p.sigma0 * abs(v_r) / stribeck(v_r, p)
 
 
-def relax_fraction(rate, h):
+def relax_fraction(rate: float, h: float) -> float:
     """(1 - exp(-rate*h)) / rate, the exact weight of a held input over a step h.
 
     Equals h at rate = 0 and tends to 1/rate for rate*h >> 1, without
     cancellation at either end.
     """
-    rate = np.asarray(rate, dtype=float)
     x = rate * h
-    small = x < 1e-12
-    safe = np.where(small, 1.0, rate)
-    return np.where(small, h * (1.0 - 0.5 * x), -np.expm1(-x) / safe)
+    if x < 1e-12:
+        return h * (1.0 - 0.5 * x)
+    return -math.expm1(-x) / rate

@@ -13,21 +13,19 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numpy as np
-
 from . import slip
-from .lugre import LuGreParams, bristle_decay_rate, relax_fraction, stribeck, viscous
+from .lugre import LuGreParams, bristle_decay_rate, relax_fraction, sign, stribeck, stribeck_array, viscous
 from .lugre_steady import LuGreSteadyTire
 from .presets import DEFAULT_LUGRE_PRESET, LUGRE_PRESETS, lugre_params
 from .tire import Tire
 
 
-def z_rate(z, v_r, theta, p: LuGreParams):
+def z_rate(z: float, v_r: float, theta: float, p: LuGreParams) -> float:
     """dz/dt of eq. 3.2.1 with the road factor of eq. 3.4.1 [m/s]."""
     return v_r - bristle_decay_rate(v_r, theta, p) * z
 
 
-def z_step(z, v_r, h, theta, p: LuGreParams):
+def z_step(z: float, v_r: float, h: float, theta: float, p: LuGreParams) -> float:
     """z after a step h with v_r held: the exact solution of the linear z equation.
 
     z(h) = z + (v_r - a z) * (1 - exp(-a h)) / a,  a = theta sigma0 |v_r| / g.
@@ -36,17 +34,17 @@ def z_step(z, v_r, h, theta, p: LuGreParams):
     return z + (v_r - a * z) * relax_fraction(a, h)
 
 
-def mu(z, v_r, theta, p: LuGreParams):
+def mu(z: float, v_r: float, theta: float, p: LuGreParams) -> float:
     """Normalised force mu = F/F_z = sigma0 z + sigma1 dz/dt + sigma2 v_r (eq. 3.2.1)."""
     return p.sigma0 * z + p.sigma1 * z_rate(z, v_r, theta, p) + viscous(v_r, theta, p)
 
 
-def steady_z(v_r, theta, p: LuGreParams):
+def steady_z(v_r: float, theta: float, p: LuGreParams) -> float:
     """Steady deflection z_ss = sgn(v_r) g(v_r) / (theta sigma0) (eq. 3.1.2 with theta)."""
-    return np.sign(v_r) * stribeck(v_r, p) / (theta * p.sigma0)
+    return sign(v_r) * stribeck(v_r, p) / (theta * p.sigma0)
 
 
-def steady_mu(v_r, theta, p: LuGreParams):
+def steady_mu(v_r: float, theta: float, p: LuGreParams) -> float:
     """Steady normalised force mu_ss = sgn(v_r) g(v_r)/theta + sigma2 v_r (eq. 3.1.6).
 
     It has no interior maximum in slip (erratum 13): |mu_ss| starts at
@@ -54,7 +52,14 @@ def steady_mu(v_r, theta, p: LuGreParams):
     again only through sigma2 |v_r|, so its largest value on [0, slip_max] sits
     at an end of the interval.
     """
-    return np.sign(v_r) * stribeck(v_r, p) / theta + viscous(v_r, theta, p)
+    return sign(v_r) * stribeck(v_r, p) / theta + viscous(v_r, theta, p)
+
+
+def steady_mu_array(v_r, theta, p: LuGreParams):
+    """``steady_mu`` on an array of v_r: the steady curve on a grid of slips and speeds."""
+    import numpy as np  # only the curves need arrays; the FMU's single values do not import numpy
+
+    return np.sign(v_r) * stribeck_array(v_r, p) / theta + viscous(v_r, theta, p)
 
 
 @dataclass(frozen=True)
@@ -85,7 +90,7 @@ class LuGreLumpedTire(Tire):
         if not self.start_steady:
             return [0.0]
         v_r = slip.start_relative_velocity(u["v"], u["omega"], self.R)
-        return [float(steady_z(v_r, u["theta"], self.lugre))]
+        return [steady_z(v_r, u["theta"], self.lugre)]
 
     def mu(self, x, u):
         return mu(x[0], self.v_r(u), u["theta"], self.lugre)
@@ -101,7 +106,9 @@ class LuGreLumpedTire(Tire):
 
     def steady_braking_mu(self, slip_, v, theta, Fz):
         """eq. 3.1.6 at v_r = -lambda v: no interior peak (erratum 13), see ``reference_curve``."""
-        return -steady_mu(slip.braking_kinematics(np.asarray(slip_), v)[0], theta, self.lugre)
+        import numpy as np  # a curve: arrays of slip and speed
+
+        return -steady_mu_array(slip.braking_kinematics(np.asarray(slip_), v)[0], theta, self.lugre)
 
     def reference_curve(self):
         """The steady state of eq. 3.4.11 with this tire's parameters: the thesis takes lambda_max from it

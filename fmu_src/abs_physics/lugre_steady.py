@@ -25,28 +25,27 @@ inf/inf of a locked wheel (|eta| -> inf, phi -> 0, mu -> sgn(v_r) g~ + sigma2 v_
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import lru_cache
 
-import numpy as np
-
 from .errors import require_choice, require_range
-from .lugre import LuGreParams, stribeck, viscous
+from .lugre import LuGreParams, sign, stribeck, stribeck_array, viscous
 from .presets import DEFAULT_LUGRE_PRESET, LUGRE_PRESETS, lugre_params
 from .slip import braking_kinematics
 from .tire import Tire
 
 
-def phi(x):
+def phi(x: float) -> float:
     """(1 - exp(-x)) / x with phi(0) = 1 and phi(inf) = 0."""
-    x = np.asarray(x, dtype=float)
-    small = x < 1e-12
-    with np.errstate(invalid="ignore", divide="ignore"):
-        value = np.where(np.isinf(x), 0.0, -np.expm1(-x) / np.where(small, 1.0, x))
-    return np.where(small, 1.0 - 0.5 * x, value)
+    if x < 1e-12:
+        return 1.0 - 0.5 * x
+    if math.isinf(x):
+        return 0.0
+    return -math.expm1(-x) / x
 
 
-def steady_mu(v_r, rim_speed, theta, p: LuGreParams, edges: int = 2):
+def steady_mu(v_r: float, rim_speed: float, theta: float, p: LuGreParams, edges: int = 2) -> float:
     """Signed steady normalised force mu = F/F_z (eq. 3.4.11), ISO sign (braking < 0).
 
     v_r       : relative velocity R omega - v [m/s]
@@ -54,14 +53,38 @@ def steady_mu(v_r, rim_speed, theta, p: LuGreParams, edges: int = 2):
     theta     : road factor (eq. 3.4.1)
     edges     : 2 for eq. 3.4.11 (thesis, Appendix D), 1 for Appendix C's form
     """
+    rim_speed = abs(rim_speed)
+    g_t = stribeck(v_r, p) / theta
+    gamma = 1.0 - p.sigma1 * abs(v_r) / g_t
+    # a locked wheel (rim speed 0) slides: |eta| = inf, phi = 0
+    eta = 0.0 if v_r == 0.0 else abs(v_r) / rim_speed if rim_speed != 0.0 else math.inf
+    x = p.sigma0 * (p.L / edges) * eta / g_t
+    return sign(v_r) * g_t * (1.0 - gamma * phi(x)) + viscous(v_r, theta, p)
+
+
+def phi_array(x):
+    """``phi`` on an array."""
+    import numpy as np  # only the curves need arrays; the FMU's single values do not import numpy
+
+    x = np.asarray(x, dtype=float)
+    small = x < 1e-12
+    with np.errstate(invalid="ignore", divide="ignore"):
+        value = np.where(np.isinf(x), 0.0, -np.expm1(-x) / np.where(small, 1.0, x))
+    return np.where(small, 1.0 - 0.5 * x, value)
+
+
+def steady_mu_array(v_r, rim_speed, theta, p: LuGreParams, edges: int = 2):
+    """``steady_mu`` on arrays of v_r and rim speed (broadcast): the steady curve on a grid."""
+    import numpy as np
+
     v_r = np.asarray(v_r, dtype=float)
     rim_speed = np.abs(np.asarray(rim_speed, dtype=float))
-    g_t = stribeck(v_r, p) / theta
+    g_t = stribeck_array(v_r, p) / theta
     gamma = 1.0 - p.sigma1 * np.abs(v_r) / g_t
     with np.errstate(divide="ignore", invalid="ignore"):
         eta = np.where(v_r == 0.0, 0.0, np.abs(v_r) / rim_speed)
     x = p.sigma0 * (p.L / edges) * eta / g_t
-    return np.sign(v_r) * g_t * (1.0 - gamma * phi(x)) + viscous(v_r, theta, p)
+    return np.sign(v_r) * g_t * (1.0 - gamma * phi_array(x)) + viscous(v_r, theta, p)
 
 
 def braking_mu(slip, v, theta, p: LuGreParams, edges: int = 2):
@@ -69,10 +92,13 @@ def braking_mu(slip, v, theta, p: LuGreParams, edges: int = 2):
 
     slip : braking slip lambda = (v - R omega) / v in [0, 1] (0 rolling, 1 locked)
     v    : vehicle speed [m/s] (> 0)
-    This is the thesis's sign convention (Appendix C/D compute mu > 0 when braking).
+    This is the thesis's sign convention (Appendix C/D compute mu > 0 when braking). Numbers or arrays
+    (broadcast): the curves, whose peak is a controller's lambda*.
     """
+    import numpy as np
+
     v_r, rim_speed = braking_kinematics(np.asarray(slip, dtype=float), np.asarray(v, dtype=float))
-    return -steady_mu(v_r, rim_speed, theta, p, edges)
+    return -steady_mu_array(v_r, rim_speed, theta, p, edges)
 
 
 @lru_cache(maxsize=32)

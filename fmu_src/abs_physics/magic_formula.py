@@ -15,9 +15,8 @@ the same way the LuGre models do (DESIGN section 3).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, fields
-
-import numpy as np
 
 from .errors import require_range
 from .presets import DEFAULT_MAGIC_FORMULA_PRESET, MAGIC_FORMULA_PRESETS
@@ -53,32 +52,39 @@ def coefficients(values: dict) -> MagicFormulaCoefficients:
     return MagicFormulaCoefficients(**{k: float(values[k]) for k in MagicFormulaCoefficients.__dataclass_fields__})
 
 
-def factors(Fz, c: MagicFormulaCoefficients):
+def factors(Fz: float, c: MagicFormulaCoefficients) -> tuple[float, float, float, float]:
     """B [1/percent], C, D [N], E of Table B.2 at the vertical load Fz [N]."""
-    fz = np.asarray(Fz, dtype=float) / 1000.0  # Table B.5 is "with load influence, F_z (kN)"
-    D = c.a1 * fz**2 + c.a2 * fz
-    B = (c.a3 * fz**2 + c.a4 * fz) / (c.C * D * np.exp(c.a5 * fz))
-    E = c.a6 * fz**2 + c.a7 * fz + c.a8
+    fz = Fz / 1000.0  # Table B.5 is "with load influence, F_z (kN)"
+    D = c.a1 * (fz * fz) + c.a2 * fz
+    B = (c.a3 * (fz * fz) + c.a4 * fz) / (c.C * D * math.exp(c.a5 * fz))
+    E = c.a6 * (fz * fz) + c.a7 * fz + c.a8
     return B, c.C, D, E
 
 
-def longitudinal_force(kappa, Fz, theta, c: MagicFormulaCoefficients):
+def longitudinal_force(kappa: float, Fz: float, theta: float, c: MagicFormulaCoefficients) -> float:
     """F_x [N] (ISO sign, negative braking) at ISO slip kappa, load Fz [N], road factor theta."""
     B, C, D, E = factors(Fz, c)
-    s = 100.0 * np.asarray(kappa, dtype=float)
-    phi = (1.0 - E) * s + (E / B) * np.arctan(B * s)
-    return D * np.sin(C * np.arctan(B * phi)) / theta
+    s = 100.0 * kappa
+    phi = (1.0 - E) * s + (E / B) * math.atan(B * s)
+    return D * math.sin(C * math.atan(B * phi)) / theta
 
 
-def mu(kappa, Fz, theta, c: MagicFormulaCoefficients):
+def mu(kappa: float, Fz: float, theta: float, c: MagicFormulaCoefficients) -> float:
     """F_x / F_z. At F_z -> 0 the load-independent limit (a2, a4 terms) is used."""
-    fz = np.maximum(np.asarray(Fz, dtype=float), 1e-3)
+    fz = max(Fz, 1e-3)
     return longitudinal_force(kappa, fz, theta, c) / fz
 
 
-def braking_mu(slip, Fz, theta, c: MagicFormulaCoefficients):
-    """Adhesion coefficient mu(lambda) >= 0 at braking slip lambda (thesis sign)."""
-    return -mu(-np.asarray(slip, dtype=float), Fz, theta, c)
+def braking_mu(slip, Fz: float, theta: float, c: MagicFormulaCoefficients):
+    """Adhesion coefficient mu(lambda) >= 0 at braking slip lambda (thesis sign): ``mu`` at kappa = -lambda
+    on an array of slips (the curve) under one load Fz."""
+    import numpy as np  # only the curves need arrays; the FMU's single values do not import numpy
+
+    fz = max(float(Fz), 1e-3)
+    B, C, D, E = factors(fz, c)
+    s = 100.0 * -np.asarray(slip, dtype=float)
+    phi = (1.0 - E) * s + (E / B) * np.arctan(B * s)
+    return -(D * np.sin(C * np.arctan(B * phi)) / theta / fz)
 
 
 @dataclass(frozen=True)
@@ -107,4 +113,6 @@ class MagicFormulaTire(Tire):
     def steady_braking_mu(self, slip_, v, theta, Fz):
         """The static map at braking slip lambda (the same at every speed) under the load Fz > 0."""
         load = require_range("Fz", Fz, 0.0, None, lo_open=True)
+        import numpy as np  # a curve: arrays of slip and speed
+
         return braking_mu(slip_ + 0.0 * np.asarray(v), load, theta, self.coefficients)

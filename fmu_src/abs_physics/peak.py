@@ -14,6 +14,7 @@ from typing import Callable
 import numpy as np
 
 from .errors import require_range
+from .tables import interpolate
 
 _INV_PHI = (np.sqrt(5.0) - 1.0) / 2.0  # 1/golden ratio
 
@@ -66,11 +67,13 @@ class PeakTable:
     def __init__(self, curve: Callable, slip_max: float = 1.0, v_min: float = 0.05, v_max: float = 80.0,
                  dv: float = 0.05):
         require_range("v_max", v_max, v_min, None, lo_open=True)
-        self.speeds = np.arange(v_min, v_max + dv / 2, dv)
-        self.slips, self.mus = peak(curve, self.speeds, slip_max)
+        speeds = np.arange(v_min, v_max + dv / 2, dv)
+        slips, mus = peak(curve, speeds, slip_max)
+        # looked up one speed at a time (a controller's sample): plain floats, no numpy per lookup
+        self.speeds, self.slips, self.mus = tuple(speeds.tolist()), tuple(slips.tolist()), tuple(mus.tolist())
 
     def slip(self, v: float) -> float:
-        return float(np.interp(v, self.speeds, self.slips))
+        return interpolate(v, self.speeds, self.slips)
 
     def mu(self, v: float) -> float:
-        return float(np.interp(v, self.speeds, self.mus))
+        return interpolate(v, self.speeds, self.mus)

@@ -24,14 +24,17 @@ shipped stop ends at 0.5 m/s, above the floor, so their results do not depend on
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from . import modulation, slip
 from .controller import Sampled, require_sample_period
 from .errors import require_range
 from .lugre_steady import believed_peak_table
-from .peak import PeakTable
 from .presets import PI_PRESETS, lugre_params
+
+if TYPE_CHECKING:  # peak.py needs numpy to build its table; the FMU imports it only then
+    from .peak import PeakTable
 
 
 @dataclass(frozen=True)
@@ -78,7 +81,7 @@ def sample(state: PIState, v: float, omega: float, Tb_driver: float, lam_star: f
         if p.modulating:
             cap = modulation.driver_limit(Tb_driver)
             return PIState(cap, cap, state.slip_ref, False)
-        return replace(state, active=False)
+        return PIState(state.integral, state.Tb_cmd, state.slip_ref, False)
     measured = float(slip.braking_slip(v, omega, p.R, p.v_eps))
     ref = min(lam_star, p.slip_max)
     error = ref - measured
@@ -91,7 +94,7 @@ def sample(state: PIState, v: float, omega: float, Tb_driver: float, lam_star: f
     if p.anti_windup and (command > cap or command < 0.0):
         integral = state.integral
         command = p.Kp * error + integral
-    return replace(state, integral=integral, Tb_cmd=min(max(command, 0.0), cap), slip_ref=ref, active=True)
+    return PIState(integral, min(max(command, 0.0), cap), ref, True)
 
 
 @dataclass(frozen=True)
@@ -103,7 +106,7 @@ class PIController(Sampled):
     DEFAULT_PRESET = "consistent"
     HAS_MODULATING = True
     params: PIParams
-    table: PeakTable
+    table: "PeakTable"
 
     @classmethod
     def from_values(cls, values):

@@ -15,8 +15,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numpy as np
-
 from .errors import require_choice, require_range
 from .model import Event, Model, unchanged
 from .tables import LINEAR, PREVIOUS, evaluate, parse_table
@@ -72,7 +70,7 @@ class Road(Model):
         if self.table is None:
             return []
         return [Event(f"x = {xb:g} m", lambda t, x, u, d, xb=xb: u["x"] - xb, 1, unchanged)
-                for xb in np.unique(self.table[0])]
+                for xb in sorted(set(self.table[0]))]
 
 
 __all__ = ["SURFACES", "theta_table", "theta_at", "Road", "LINEAR", "PREVIOUS"]

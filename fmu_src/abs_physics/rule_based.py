@@ -41,7 +41,7 @@ m/s^2 for +A, a = 8 m/s^2 for +a, lambda_1 = 0.12): the Handbook describes the c
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, fields, replace
+from dataclasses import dataclass, fields
 
 from .controller import Sampled, require_sample_period
 from .errors import ParameterError, require_range
@@ -117,16 +117,15 @@ def sample(state: RuleState, omega: float, Tb_driver: float, p: RuleParams) -> R
         peak_speed, peak_time = rim, time
     v_ref = max(rim, state.v_ref - 1.2 * decel * p.Ts)
     slip = (v_ref - rim) / v_ref if v_ref > 1e-6 else 0.0
-    base = dict(v_ref=v_ref, omega_prev=omega, a_wheel=a_w, decel=decel, peak_speed=peak_speed,
-                peak_time=peak_time, time=time, slip=slip)
     if Tb_driver <= 0.0 or v_ref < p.v_off:
-        return replace(state, phase=BUILD, valve=VALVE[BUILD], active=False, **base)
+        return RuleState(BUILD, v_ref, omega, a_w, decel, peak_speed, peak_time, time, state.spun_up,
+                         VALVE[BUILD], slip, False)
     recovered = a_w > p.a_plus or slip < 0.3 * p.slip_1  # re-accelerating, or back near the reference
     spun_up = False if state.phase == DUMP else (state.spun_up or recovered)
     phase = _next_phase(state.phase, a_w, slip, spun_up, p)
     valve = -1 if (phase == HOLD2 and not spun_up and a_w < p.a_plus) else VALVE[phase]
-    return replace(state, phase=phase, valve=valve, spun_up=spun_up, active=state.active or phase != BUILD,
-                   **base)
+    return RuleState(phase, v_ref, omega, a_w, decel, peak_speed, peak_time, time, spun_up, valve, slip,
+                     state.active or phase != BUILD)
 
 
 def _next_phase(phase: int, a_w: float, slip: float, spun_up: bool, p: RuleParams) -> int:

@@ -25,16 +25,17 @@ stands for it; both saturations are at their limits in the thesis's runs, so it 
 from __future__ import annotations
 
 from dataclasses import dataclass, fields
-
-import numpy as np
+from typing import TYPE_CHECKING
 
 from . import modulation
 from .controller import Sampled, require_sample_period
 from .errors import require_range
 from .lugre import LuGreParams, stribeck
 from .lugre_steady import believed_peak_table
-from .peak import PeakTable
 from .presets import SMC_PRESETS, lugre_params
+
+if TYPE_CHECKING:  # peak.py needs numpy to build its table; the FMU imports it only then
+    from .peak import PeakTable
 
 
 @dataclass(frozen=True)
@@ -83,7 +84,8 @@ class SMCState:
 
 
 def _sat(x: float) -> float:
-    return float(np.clip(x, -1.0, 1.0))
+    """sat(x): x clipped to [-1, 1]."""
+    return min(max(x, -1.0), 1.0)
 
 
 def sample(state: SMCState, z: float, v: float, omega: float, Tb_driver: float, lam_max: float,
@@ -93,7 +95,7 @@ def sample(state: SMCState, z: float, v: float, omega: float, Tb_driver: float, 
     x1, x2, x3 = z, v, p.R * omega - v
     Cav = p.Ca / p.M
     a = -(p.G + p.M * p.G * p.R**2 / p.J)
-    f1 = q.sigma0 * abs(x3) / float(stribeck(x3, q)) * x1
+    f1 = q.sigma0 * abs(x3) / stribeck(x3, q) * x1
     f2 = p.G * (q.sigma0 * x1 + (q.sigma1 + q.sigma2) * x3) - Cav * x2**2
     f3 = a * q.sigma0 * x1 + (a * q.sigma1 - p.G * q.sigma2) * x3 + Cav * x2**2 - p.sigma_omega * (x2 + x3) / p.J
     s = x3 + p.delta * lam_max * x2
@@ -120,7 +122,7 @@ class SlidingModeController(Sampled):
     HAS_MODULATING = True
     BINDS = {"M": "m", "J": "J", "Ca": "Ca", "G": "g"}
     params: SMCParams
-    table: PeakTable
+    table: "PeakTable"
 
     @classmethod
     def from_values(cls, values):

@@ -10,10 +10,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numpy as np
-
 from .errors import ParameterError, require_range
-from .tables import parse_table
+from .lugre import sign
+from .tables import interpolate, parse_table
 from .tire import Tire
 
 SIMULINK_TABLE = ("0 0; 0.05 0.4; 0.1 0.8; 0.15 0.97; 0.2 1.0; 0.25 0.98; 0.3 0.96; 0.35 0.94; 0.4 0.92; "
@@ -24,23 +23,26 @@ SIMULINK_TABLE = ("0 0; 0.05 0.4; 0.1 0.8; 0.15 0.97; 0.2 1.0; 0.25 0.98; 0.3 0.
 def slip_table(text: str):
     """Parse and check a slip -> mu table: slips from 0 up, mu >= 0."""
     slips, mus = parse_table("table", text)
-    if slips[0] != 0.0 or np.any(slips < 0.0):
+    if slips[0] != 0.0 or any(s < 0.0 for s in slips):
         raise ParameterError("table", text, "slips starting at 0 and rising")
     for mu in mus:
         require_range("table mu", mu, 0.0, None)
     return slips, mus
 
 
-def mu(kappa, theta, table):
+def mu(kappa: float, theta: float, table) -> float:
     """Signed mu = F_x / F_z at ISO slip kappa."""
     slips, mus = table
-    kappa = np.asarray(kappa, dtype=float)
-    return -np.sign(-kappa) * np.interp(np.abs(kappa), slips, mus) / theta
+    return -sign(-kappa) * interpolate(abs(kappa), slips, mus) / theta
 
 
 def braking_mu(slip, theta, table):
-    """mu(lambda) >= 0 at braking slip lambda (thesis sign)."""
-    return -mu(-np.asarray(slip, dtype=float), theta, table)
+    """mu(lambda) >= 0 at braking slip lambda (thesis sign), ``mu`` on an array of slips (the curve)."""
+    import numpy as np  # only the curves need arrays; the FMU's single values do not import numpy
+
+    kappa = -np.asarray(slip, dtype=float)
+    slips, mus = table
+    return -(-np.sign(-kappa) * np.interp(np.abs(kappa), slips, mus) / theta)
 
 
 @dataclass(frozen=True)
@@ -63,4 +65,6 @@ class SlipTableTire(Tire):
 
     def steady_braking_mu(self, slip_, v, theta, Fz):
         """The table at braking slip lambda, the same at every speed and load."""
+        import numpy as np  # a curve: arrays of slip and speed
+
         return braking_mu(slip_ + 0.0 * np.asarray(v), theta, self.table)

@@ -83,7 +83,7 @@ def braking_slip_panel(inputs: dict[str, np.ndarray], outputs: dict[str, np.ndar
     """The braking slip a car's or a controller's default experiment shows, with the controller's target:
     lambda = 1 - R omega / v of the car's outputs, or of the controller's inputs (with its own
     reference speed v_ref if it estimates one); {} for a model without both speeds (a tire has kappa)."""
-    from abs_physics.slip import braking_slip
+    from abs_physics.slip import braking_slip_array as braking_slip
 
     panel = {}
     if "v" in outputs and "omega" in outputs:

@@ -6,15 +6,22 @@ new code to); the rows that are model methods (the lumped tire's step and output
 exactly as the old methods were. Each row is the median over ``--repeat`` timeit runs of ``--number``
 calls, old and new interleaved, in microseconds per call; the inputs are a braking wheel at 20 m/s.
 
-    python benchmarks/scalar_physics.py [--number 20000] [--repeat 7]
+Then, for every FMU in ``--dist`` (default dist/; several directories side by side, e.g. an old build's),
+in a fresh interpreter as the FMU's shim runs it: the slave module imported from the FMU's resources, the
+slave instantiated and stepped once; which of numpy and scipy were imported by then, and the time.
+
+    python benchmarks/scalar_physics.py [--number 20000] [--repeat 7] [--dist DIR ...]
 """
 
 from __future__ import annotations
 
 import argparse
 import statistics
+import subprocess
 import sys
+import tempfile
 import timeit
+import zipfile
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -87,7 +94,8 @@ def rows():
         ("LuGreLumpedTire.outputs", lambda: old_lumped_outputs(tire, x, U_TIRE), lambda: tire.outputs(0.0, x, U_TIRE)),
         ("lugre_steady.steady_mu", lambda: old.old_steady_mu(V_R, WHEEL_RADIUS * OMEGA, THETA, P),
          lambda: lugre_steady.steady_mu(V_R, WHEEL_RADIUS * OMEGA, THETA, P)),
-        ("magic_formula.mu", lambda: old.old_mf_mu(kappa, FZ, THETA, mf), lambda: magic_formula.mu(kappa, FZ, THETA, mf)),
+        ("magic_formula.mu", lambda: old.old_mf_mu(kappa, FZ, THETA, mf),
+         lambda: magic_formula.mu(kappa, FZ, THETA, mf)),
         ("slip_table.mu (table lookup)", lambda: old.old_table_mu(kappa, THETA, table),
          lambda: slip_table.mu(kappa, THETA, table)),
         ("quarter_car.step, 1 ms (unchanged)", lambda: quarter_car.step(car_state, -3000.0, 800.0, FZ, H, car),
@@ -110,10 +118,44 @@ def per_call(fn, number: int, repeat: int) -> list[float]:
     return [t / number * 1e6 for t in timeit.repeat(fn, number=number, repeat=repeat)]
 
 
+#: run in a fresh interpreter per FMU: import the slave module from resources/, instantiate, step once
+FMU_PROBE = r"""
+import sys, time, importlib
+res, name = sys.argv[1], sys.argv[2]
+sys.path.insert(0, res)
+t0 = time.perf_counter()
+mod = importlib.import_module(name)
+t1 = time.perf_counter()
+at_import = [m for m in ("numpy", "scipy") if m in sys.modules]
+slave = getattr(mod, name)(instance_name="probe", resources=res, visible=False)
+slave.enter_initialization_mode(); slave.exit_initialization_mode(); slave.do_step(0.0, 0.001)
+t2 = time.perf_counter()
+at_step = [m for m in ("numpy", "scipy") if m in sys.modules]
+print(",".join(at_import) or "-", ",".join(at_step) or "-", f"{(t1 - t0) * 1e3:.0f}", f"{(t2 - t1) * 1e3:.0f}")
+"""
+
+
+def probe_fmus(dist: Path) -> dict[str, str]:
+    """FMU name -> 'numpy at import | by the first step | import ms | instantiate+step ms'."""
+    found = {}
+    for fmu in sorted(dist.glob("*.fmu")):
+        with tempfile.TemporaryDirectory() as d:
+            zipfile.ZipFile(fmu).extractall(d)
+            res = Path(d) / "resources"
+            name = (res / "slavemodule.txt").read_text().strip().removesuffix(".py")
+            out = subprocess.run([sys.executable, "-c", FMU_PROBE, str(res), name], capture_output=True, text=True,
+                                 cwd=d)
+            found[fmu.stem] = " | ".join(out.stdout.split()) if out.returncode == 0 else \
+                "failed: " + (out.stderr.strip().splitlines() or ["?"])[-1]
+    return found
+
+
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--number", type=int, default=20000, help="calls per timeit run")
     ap.add_argument("--repeat", type=int, default=7, help="timeit runs per row (median)")
+    ap.add_argument("--dist", type=Path, nargs="*", default=[ROOT / "dist"],
+                    help="directories of built FMUs to probe (default dist/); none: skip the probe")
     args = ap.parse_args(argv)
     print(f"{'per call [us]':38s} {'numpy (old)':>12s} {'math (new)':>12s} {'old/new':>8s}")
     for name, old_fn, new_fn in rows():
@@ -123,6 +165,12 @@ def main(argv=None) -> None:
             after += per_call(new_fn, args.number, 1)
         b, a = statistics.median(before), statistics.median(after)
         print(f"{name:38s} {b:12.2f} {a:12.2f} {b / a:7.1f}x")
+    if args.dist:
+        probes = [probe_fmus(d) for d in args.dist]
+        print("\nmodules imported | by the first step | import [ms] | instantiate + step [ms]")
+        print(f"{'FMU':24s} " + "   ".join(f"{str(d):44s}" for d in args.dist))
+        for name in sorted(set().union(*probes)):
+            print(f"{name:24s} " + "   ".join(f"{p.get(name, '(none)'):44s}" for p in probes))
 
 
 if __name__ == "__main__":

@@ -4,9 +4,11 @@ The functions below marked OLD are the numpy versions as they were before issue 
 reference (they are nowhere else: the package has one implementation of each law). Every rewritten
 function is compared with its old version on a grid of inputs with the edge cases the models meet: zero
 speed, a locked wheel, negative (traction) slip, v_r crossing zero, signed zeros, tiny and huge steps.
-The tolerance is the issue's, 1e-12 relative; on this machine they are equal to the last bit, which the
-count at the end of each test shows by asserting it where libm and numpy agree (they do on x86-64
-without AVX-512; see ``test_grid_is_mostly_bit_identical``).
+The tolerance is the issue's, 1e-12 relative, where a law calls exp, expm1, sin or atan: the C library's
+and numpy's may differ in the last bit on some machines (numpy has its own AVX-512 loops; on the
+2-core AVX2 development machine every value here was equal to the last bit). Laws of plain arithmetic
+(the slip, the table lookups, the PI and rule-based samples) are IEEE-deterministic and must be equal
+to the last bit everywhere; those tests assert that.
 """
 
 from __future__ import annotations
@@ -251,11 +253,11 @@ def same(new, old) -> bool:
     return new == old or abs(new - old) <= RTOL * abs(old)
 
 
-def check(pairs):
-    """Assert every (inputs, new, old) agrees; return how many were equal to the last bit."""
-    bad = [(args, new, float(old)) for args, new, old in pairs if not same(new, old)]
+def check(pairs, exact: bool = False) -> None:
+    """Assert every (inputs, new, old) agrees to RTOL, or to the last bit if ``exact``."""
+    bad = [(args, new, float(old)) for args, new, old in pairs if not same(new, old)
+           or (exact and new != float(old) and not math.isnan(new))]
     assert not bad, f"{len(bad)} of {len(pairs)} differ, e.g. {bad[:3]}"
-    return sum(new == float(old) or (math.isnan(new) and math.isnan(float(old))) for _, new, old in pairs)
 
 
 # ----------------------------------------------------------------------------- the laws
@@ -269,7 +271,7 @@ def test_stribeck_decay_rate_and_relax_fraction():
             pairs.append(((v_r, theta), lugre.bristle_decay_rate(v_r, theta, p), old_bristle_decay_rate(v_r, theta, p)))
     for rate, h in itertools.product((0.0, 1e-12, 1e-3, 1.0, 7967.3, 1e8), H):
         pairs.append(((rate, h), lugre.relax_fraction(rate, h), old_relax_fraction(rate, h)))
-    assert check(pairs) == len(pairs)
+    check(pairs)
 
 
 def test_sign_is_numpys_on_one_value():
@@ -288,9 +290,10 @@ def test_lumped_tire_step_rate_mu_and_steady_state():
             for h in H:
                 pairs.append(((z, v_r, h, theta), lugre_lumped.z_step(z, v_r, h, theta, p),
                               old_z_step(z, v_r, h, theta, p)))
-    assert check(pairs) == len(pairs)
+    check(pairs)
     slips = np.linspace(-0.5, 1.0, 301)
-    assert np.array_equal(lugre_lumped.steady_mu_array(-slips * 20.0, 0.8, P), old_lumped_steady_mu(-slips * 20.0, 0.8, P))
+    v_r = -slips * 20.0
+    assert np.array_equal(lugre_lumped.steady_mu_array(v_r, 0.8, P), old_lumped_steady_mu(v_r, 0.8, P))
 
 
 def test_steady_lugre_phi_and_mu():
@@ -300,14 +303,15 @@ def test_steady_lugre_phi_and_mu():
                       old_steady_mu(v_r, rim, theta, p, edges)))
         pairs.append(((v_r, -rim, theta, edges), lugre_steady.steady_mu(v_r, -rim, theta, p, edges),
                       old_steady_mu(v_r, -rim, theta, p, edges)))
-    assert check(pairs) == len(pairs)
+    check(pairs)
 
 
 def test_steady_lugre_curves_on_arrays_are_unchanged():
     """The curves (arrays: the controllers' peak tables come from them) are the old code, bit for bit."""
     s, v = np.linspace(0.0, 1.0, 401)[None, :], np.array([0.05, 1.0, 20.0, 30.0, 80.0])[:, None]
     for p, theta, edges in itertools.product(TIRES, THETA, (1, 2)):
-        assert np.array_equal(lugre_steady.braking_mu(s, v, theta, p, edges), old_braking_mu_steady(s, v, theta, p, edges))
+        assert np.array_equal(lugre_steady.braking_mu(s, v, theta, p, edges),
+                              old_braking_mu_steady(s, v, theta, p, edges))
         assert np.array_equal(lugre_steady.phi_array(s * 30), old_phi(s * 30))
 
 
@@ -317,7 +321,7 @@ def test_slip_kinematics():
         pairs.append(((v, w), slip.relative_velocity(v, w, R), old_relative_velocity(v, w, R)))
         pairs.append(((v, w, v_eps), slip.iso_slip(v, w, R, v_eps), old_iso_slip(v, w, R, v_eps)))
         pairs.append(((v, w, v_eps), slip.braking_slip(v, w, R, v_eps), old_braking_slip(v, w, R, v_eps)))
-    assert check(pairs) == len(pairs)
+    check(pairs, exact=True)
 
 
 def test_magic_formula_factors_force_and_mu():
@@ -330,10 +334,11 @@ def test_magic_formula_factors_force_and_mu():
             if Fz > 0.0:
                 pairs.append(((kappa, Fz, theta), magic_formula.longitudinal_force(kappa, Fz, theta, MF),
                               old_mf_longitudinal_force(kappa, Fz, theta, MF)))
-    assert check(pairs) == len(pairs)
+    check(pairs)
     s = np.linspace(-0.2, 1.0, 241)[None, :] + 0.0 * np.array([5.0, 20.0])[:, None]
     for Fz in (0.0, 4071.15):
-        assert np.array_equal(magic_formula.braking_mu(s, Fz, 0.8, MF), old_mf_braking_mu(s, Fz, 0.8, MF))
+        new, old = magic_formula.braking_mu(s, Fz, 0.8, MF), old_mf_braking_mu(s, Fz, 0.8, MF)
+        assert np.allclose(new, old, rtol=RTOL, atol=0.0)  # its factors are the scalar ones (math.exp)
 
 
 def test_slip_table_mu_and_lookup():
@@ -343,7 +348,7 @@ def test_slip_table_mu_and_lookup():
     for t in (table, jumpy):
         for kappa, theta in itertools.product(SLIPS + (0.1, -0.1, 0.3, 0.05, 0.125), THETA):
             pairs.append(((kappa, theta), slip_table.mu(kappa, theta, t), old_table_mu(kappa, theta, t)))
-    assert check(pairs) == len(pairs)
+    check(pairs, exact=True)
     s = np.linspace(-0.5, 1.5, 401)
     assert np.array_equal(slip_table.braking_mu(s, 1.3, jumpy), old_table_braking_mu(s, 1.3, jumpy))
 
@@ -358,7 +363,7 @@ def test_interpolate_is_numpys_interp_and_evaluate_is_unchanged():
         pairs.append(((x,), tables.interpolate(x, xs, ys), np.interp(x, xs, ys)))
         for how in (tables.LINEAR, tables.PREVIOUS):
             pairs.append(((x, how), tables.evaluate(x, xs, ys, how), old_evaluate(x, xs, ys, how)))
-    assert check(pairs) == len(pairs)
+    check(pairs, exact=True)
     assert math.isnan(tables.interpolate(math.nan, xs, ys)) and tables.interpolate(0.3, (1.0,), (2.0,)) == 2.0
 
 
@@ -380,7 +385,9 @@ def test_sliding_mode_sample():
         for (v, w), z, Tb in itertools.product(WHEELS, Z, (0.0, 800.0, 5000.0)):
             new = sliding_mode.sample(state, z, v, w, Tb, 0.13, p)
             old = old_smc_sample(state, z, v, w, Tb, 0.13, p)
-            assert new == old, (v, w, z, Tb, new, old)
+            assert new.active == old.active, (v, w, z, Tb)
+            check([((v, w, z, Tb, name), getattr(new, name), getattr(old, name))
+                   for name in ("lam_prev", "Pb", "Tb_cmd", "slip_ref", "surface")])
 
 
 def test_pi_sample():

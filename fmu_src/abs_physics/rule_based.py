@@ -118,14 +118,16 @@ def sample(state: RuleState, omega: float, Tb_driver: float, p: RuleParams) -> R
     v_ref = max(rim, state.v_ref - 1.2 * decel * p.Ts)
     slip = (v_ref - rim) / v_ref if v_ref > 1e-6 else 0.0
     if Tb_driver <= 0.0 or v_ref < p.v_off:
-        return RuleState(BUILD, v_ref, omega, a_w, decel, peak_speed, peak_time, time, state.spun_up,
-                         VALVE[BUILD], slip, False)
+        return RuleState(phase=BUILD, v_ref=v_ref, omega_prev=omega, a_wheel=a_w, decel=decel,
+                         peak_speed=peak_speed, peak_time=peak_time, time=time, spun_up=state.spun_up,
+                         valve=VALVE[BUILD], slip=slip, active=False)
     recovered = a_w > p.a_plus or slip < 0.3 * p.slip_1  # re-accelerating, or back near the reference
     spun_up = False if state.phase == DUMP else (state.spun_up or recovered)
     phase = _next_phase(state.phase, a_w, slip, spun_up, p)
     valve = -1 if (phase == HOLD2 and not spun_up and a_w < p.a_plus) else VALVE[phase]
-    return RuleState(phase, v_ref, omega, a_w, decel, peak_speed, peak_time, time, spun_up, valve, slip,
-                     state.active or phase != BUILD)
+    return RuleState(phase=phase, v_ref=v_ref, omega_prev=omega, a_wheel=a_w, decel=decel, peak_speed=peak_speed,
+                     peak_time=peak_time, time=time, spun_up=spun_up, valve=valve, slip=slip,
+                     active=state.active or phase != BUILD)
 
 
 def _next_phase(phase: int, a_w: float, slip: float, spun_up: bool, p: RuleParams) -> int:

@@ -5,7 +5,7 @@
 numpy runs as in the tests, without its AVX-512 paths (tests/numpy_cpu.py says why).
 
 Records every shipped scenario co-simulated as shipped (metrics exactly, a SHA-256 of every recorded
-signal's float64 bytes and of the time grid), the demo's two comparisons (every row's metrics) and the
+signal's float64 bytes and of the time grid, and 65 evenly spaced values of every signal), the demo's two comparisons (every row's metrics) and the
 reference engine's metrics on the scenarios where it is cheap. Regenerate only on purpose (``--force``)
 and say why in the commit: a numpy/scipy upgrade that moves last digits, or a change meant to move them.
 """
@@ -43,10 +43,21 @@ def digest(values) -> str:
     return hashlib.sha256(np.ascontiguousarray(values, dtype=np.float64).tobytes()).hexdigest()
 
 
+#: values kept of each recorded signal, evenly spaced over the run (first and last included)
+SAMPLES = 65
+
+
+def samples(values) -> list[float]:
+    """SAMPLES values of a signal at evenly spaced indices: what the test compares to 1e-9 relative."""
+    v = np.asarray(values, dtype=np.float64)
+    return [float(x) for x in v[np.linspace(0, len(v) - 1, SAMPLES).round().astype(int)]]
+
+
 def cosim(name: str) -> dict:
     r = simulate(name)
     return {"metrics": r.metrics, "time": digest(r.time),
-            "signals": {k: digest(v) for k, v in r.signals.items()}}
+            "signals": {k: digest(v) for k, v in r.signals.items()},
+            "samples": {k: samples(v) for k, v in r.signals.items()}}
 
 
 def demo_rows(name: str, v0) -> dict:
@@ -66,7 +77,9 @@ def golden() -> dict:
 
 
 if __name__ == "__main__":
-    if OUT.exists() and "--force" not in sys.argv:
+    if "--out" in sys.argv:  # a copy elsewhere, to compare with the file before replacing it
+        OUT = Path(sys.argv[sys.argv.index("--out") + 1])
+    elif OUT.exists() and "--force" not in sys.argv:
         sys.exit(f"{OUT} exists: regenerate only on purpose (--force), and say why in the commit")
     # allow_nan=False: a NaN metric would make the test's == fail; refuse to write one
     OUT.write_text(json.dumps(golden(), indent=1, sort_keys=True, allow_nan=False) + "\n")

@@ -8,6 +8,8 @@ fails with a message that says what to do, not a crash.
 """
 
 import subprocess
+import sys
+import sysconfig
 import zipfile
 from pathlib import Path
 
@@ -77,16 +79,140 @@ def _copy_with(fmu: Path, tmp_path: Path, replace: dict[str, bytes | None]) -> P
     return out
 
 
-def test_missing_environment_is_a_clear_error(built_fmus, tmp_path):
-    fmu = built_fmus["Road"]
+#: the FMUs whose Python needs only the standard library and what they carry (issue 12, item 6)
+NEEDS_NUMPY = {"LuGreDistributedTire"}  # its bristle field is an array
+STDLIB_MODELS = [m for m in ALL_MODELS if m not in NEEDS_NUMPY]
+#: Debian's libpython (package libpython3.11, installed by .ci/run): a Python the FMUs were not built with
+DEBIAN_LIBPYTHON = Path("/usr/lib/x86_64-linux-gnu") / f"libpython{sys.version_info[0]}.{sys.version_info[1]}.so.1.0"
+#: the Python the FMUs were built with, by its own library: this environment's base interpreter
+BUILD_LIBPYTHON = Path(sysconfig.get_config_var("LIBDIR")) / sysconfig.get_config_var("INSTSONAME")
+
+
+def _moved(fmu: Path, tmp_path: Path) -> Path:
+    """A copy of fmu whose recorded environment is gone, as on a machine the FMU was copied to."""
     text = zipfile.ZipFile(fmu).read("resources/python-environment.txt").decode()
     lines = [("executable=/nonexistent/venv/bin/python" if line.startswith("executable=") else line)
              for line in text.splitlines()]
-    moved = _copy_with(fmu, tmp_path, {"resources/python-environment.txt": "\n".join(lines).encode()})
-    result = compare_with_fmpy(moved, SYSTEM_PATH)
+    return _copy_with(fmu, tmp_path, {"resources/python-environment.txt": "\n".join(lines).encode()})
+
+
+FALLBACKS = {"Debian's python3": ({}, DEBIAN_LIBPYTHON),
+             "the build Python, named by ABS_FMU_LIBPYTHON": ({"ABS_FMU_LIBPYTHON": str(BUILD_LIBPYTHON)},
+                                                              BUILD_LIBPYTHON)}
+
+
+@pytest.mark.parametrize("fallback", FALLBACKS)
+@pytest.mark.parametrize("model", STDLIB_MODELS)
+def test_with_the_build_environment_gone_an_fmu_runs_on_a_python_of_this_machine(built_fmus, tmp_path, model,
+                                                                                 fallback):
+    extra_env, libpython = FALLBACKS[fallback]
+    if not libpython.is_file():
+        pytest.fail(f"{libpython} is missing: .ci/run installs Debian's libpython3.11")
+    result = compare_with_fmpy(_moved(built_fmus[model], tmp_path), SYSTEM_PATH, python=str(libpython),
+                               extra_env=extra_env)
+    assert result.passed, result.detail  # outputs bit-identical to FMPy's in this process
+    assert result.host.python_before == "none"
+    assert not [m for m in result.host.mapped if "/numpy" in m]
+    # the importer is told which Python ran instead of the recorded one, as a warning of each instance
+    assert "[logStatusWarning] instance0 (status 1): the Python environment this FMU was built with is missing " \
+           "(/nonexistent/venv/bin/python" in result.host.stderr
+    assert f"using {libpython}" in result.host.stderr or f"using {libpython.resolve()}" in result.host.stderr
+
+
+def test_with_the_build_environment_gone_the_distributed_tire_says_what_it_misses(built_fmus, tmp_path):
+    """Debian's python3 has no numpy (checked): the instantiation fails and the log says why and what to do."""
+    if not DEBIAN_LIBPYTHON.is_file():
+        pytest.fail(f"{DEBIAN_LIBPYTHON} is missing: .ci/run installs Debian's libpython3.11")
+    no_numpy = subprocess.run(["/usr/bin/python3", "-c", "import numpy"], capture_output=True).returncode != 0
+    if not no_numpy:
+        pytest.skip("this machine's Debian python3 has numpy: the distributed tire would run")
+    result = compare_with_fmpy(_moved(built_fmus["LuGreDistributedTire"], tmp_path), SYSTEM_PATH,
+                               python=str(DEBIAN_LIBPYTHON))
     assert not result.passed
     assert "fmi2Instantiate failed" in result.detail
-    assert "/nonexistent/venv/bin/python" in result.detail and "rebuild the FMU" in result.detail
+    assert "No module named 'numpy'" in result.detail
+
+
+def test_a_named_libpython_that_cannot_load_is_a_clear_error(built_fmus, tmp_path):
+    result = compare_with_fmpy(_moved(built_fmus["Road"], tmp_path), SYSTEM_PATH,
+                               extra_env={"ABS_FMU_LIBPYTHON": "/nonexistent/libpython3.11.so.1.0"})
+    assert not result.passed
+    assert "fmi2Instantiate failed" in result.detail
+    assert "/nonexistent/venv/bin/python" in result.detail  # the recorded environment that is missing
+    assert "ABS_FMU_LIBPYTHON=/nonexistent/libpython3.11.so.1.0 cannot be loaded" in result.detail
+
+
+@pytest.fixture(scope="module")
+def venv_without_numpy(tmp_path_factory) -> Path:
+    """A virtual environment with nothing installed (not even pip): no numpy, no FMPy, no abs-cosim."""
+    folder = tmp_path_factory.mktemp("venv_without_numpy")
+    subprocess.run([sys.executable, "-m", "venv", "--without-pip", str(folder)], check=True)
+    python = folder / "bin" / "python"
+    assert subprocess.run([str(python), "-c", "import numpy"], capture_output=True).returncode != 0
+    return python
+
+
+def _stdlib_host(python: Path, fmu: Path, tmp_path: Path, steps: int = 20, h: float = 1e-3) -> dict:
+    import json
+
+    from fmpy import extract
+
+    from abs_cosim.conformance import stdlib_host
+
+    folder = Path(extract(str(fmu), str(tmp_path / fmu.stem)))
+    done = subprocess.run([str(python), stdlib_host.__file__, str(folder), str(steps), str(h)],
+                          capture_output=True, text=True, timeout=300, env={"PATH": SYSTEM_PATH, "LANG": "C.UTF-8"})
+    assert done.returncode == 0, done.stderr
+    return json.loads(done.stdout)
+
+
+def _fmpy_rows(fmu: Path, outputs: list[str], steps: int = 20, h: float = 1e-3) -> list[list[float]]:
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Slave
+
+    md = read_model_description(str(fmu))
+    vrs = [next(v.valueReference for v in md.modelVariables if v.name == n) for n in outputs]
+    slave = FMU2Slave(guid=md.guid, unzipDirectory=extract(str(fmu)), modelIdentifier=md.coSimulation.modelIdentifier,
+                      instanceName="fmpy")
+    slave.instantiate()
+    slave.setupExperiment(startTime=0.0)
+    slave.enterInitializationMode()
+    slave.exitInitializationMode()
+    rows = []
+    for k in range(steps):
+        slave.doStep(k * h, h)
+        rows.append(slave.getReal(vrs))
+    slave.terminate()
+    slave.freeInstance()
+    return rows
+
+
+@pytest.mark.parametrize("model", STDLIB_MODELS)
+def test_an_fmu_runs_in_a_python_host_without_numpy(built_fmus, venv_without_numpy, tmp_path, model):
+    got = _stdlib_host(venv_without_numpy, built_fmus[model], tmp_path)
+    assert got["instantiated"], got["log"]
+    assert set(got["statuses"].values()) == {0}, (got["statuses"], got["log"])
+    assert "numpy" not in got["modules"]
+    assert got["rows"] == _fmpy_rows(built_fmus[model], got["outputs"])  # bit for bit, in this process
+
+
+def test_the_distributed_tire_in_a_python_host_without_numpy_names_numpy(built_fmus, venv_without_numpy,
+                                                                         tmp_path):
+    got = _stdlib_host(venv_without_numpy, built_fmus["LuGreDistributedTire"], tmp_path)
+    assert not got["instantiated"]
+    assert any("numpy" in entry["message"] for entry in got["log"]), got["log"]
+
+
+def test_the_stdlib_host_imports_only_the_standard_library():
+    import ast
+
+    from abs_cosim.conformance import stdlib_host
+
+    tree = ast.parse(Path(stdlib_host.__file__).read_text())
+    imported = {(n.module if isinstance(n, ast.ImportFrom) else a.name).split(".")[0]
+                for n in ast.walk(tree) if isinstance(n, (ast.Import, ast.ImportFrom))
+                for a in (n.names if isinstance(n, ast.Import) else [n])}
+    assert imported - {"__future__"} <= set(sys.stdlib_module_names), imported
 
 
 def test_pythonfmu_binary_alone_fails_in_a_c_host(built_fmus, tmp_path):

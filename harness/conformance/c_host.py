@@ -96,17 +96,18 @@ def host_script(fmu_dir: Path, exercise: Exercise, instances: list[dict]) -> str
 
 
 def run_c_host(fmu: Path, exercise: Exercise, instances: list[dict], path_env: str | None = None,
-               timeout: float = 300.0) -> HostRun:
+               timeout: float = 300.0, extra_env: dict[str, str] | None = None) -> HostRun:
     """Run ``exercise`` in the C host; ``path_env`` is its PATH (default: ours), nothing else is inherited.
 
-    The host gets a minimal environment (PATH, HOME, LANG): no PYTHONPATH, no VIRTUAL_ENV, no
-    LD_LIBRARY_PATH, as a C program started from a desktop or another tool would.
+    The host gets a minimal environment (PATH, HOME, LANG, and ``extra_env``, e.g. ABS_FMU_LIBPYTHON): no
+    PYTHONPATH, no VIRTUAL_ENV, no LD_LIBRARY_PATH, as a C program started from a desktop or another tool
+    would.
     """
     if exercise.start_time != 0.0:
         raise HostError("the C host runs from t = 0 only")
     exe = host_executable()
     env = {"PATH": path_env if path_env is not None else os.environ.get("PATH", SYSTEM_PATH),
-           "HOME": os.environ.get("HOME", "/"), "LANG": "C.UTF-8"}
+           "HOME": os.environ.get("HOME", "/"), "LANG": "C.UTF-8", **(extra_env or {})}
     with tempfile.TemporaryDirectory(prefix=f"abs_cosim_chost_{exercise.model}_") as tmp:
         extract(str(fmu), tmp)
         script = host_script(Path(tmp), exercise, instances)
@@ -180,9 +181,14 @@ def recorded_environment(fmu: Path) -> dict[str, str]:
     return dict(line.split("=", 1) for line in text.splitlines() if "=" in line and not line.startswith("#"))
 
 
-def _foreign_python(fmu: Path, host: HostRun) -> str:
-    """Why the host ran another Python than the FMU records ("" if it ran the recorded one)."""
+def _foreign_python(fmu: Path, host: HostRun, python: str | None = None) -> str:
+    """Why the host ran another Python than the FMU records, or than ``python`` (a libpython) if given
+    ("" if it ran that one)."""
     env = recorded_environment(fmu)
+    if python is not None:
+        if Path(host.python_after).resolve() != Path(python).resolve():
+            return f"the FMU ran {host.python_after}, not {python}"
+        return ""
     if not env:
         return ""
     if Path(host.python_after).resolve() != Path(env["libpython"]).resolve():
@@ -207,17 +213,19 @@ class Comparison:
 
 
 def compare_with_fmpy(fmu: Path, path_env: str | None = None, instances: list[dict] | None = None,
-                      exercise: Exercise | None = None) -> Comparison:
-    """Run ``fmu`` in the C host under ``path_env`` and in FMPy; pass if the outputs are identical."""
+                      exercise: Exercise | None = None, python: str | None = None,
+                      extra_env: dict[str, str] | None = None) -> Comparison:
+    """Run ``fmu`` in the C host under ``path_env`` (and ``extra_env``) and in FMPy; pass if the outputs are
+    identical and the host ran the FMU's recorded Python, or ``python`` (a libpython's path) if given."""
     exercise = exercise or exercise_for(fmu)
     instances = instances or SIDE_BY_SIDE
     try:
-        host = run_c_host(fmu, exercise, instances, path_env)
+        host = run_c_host(fmu, exercise, instances, path_env, extra_env=extra_env)
     except HostError as err:
         return Comparison(False, str(err))
     if host.python_before != "none":
         return Comparison(False, f"the C host already ran Python before loading the FMU ({host.python_before})", host)
-    wrong = _foreign_python(fmu, host)
+    wrong = _foreign_python(fmu, host, python)
     if wrong:
         return Comparison(False, wrong, host)
     ours = run_fmpy(fmu, exercise, instances)

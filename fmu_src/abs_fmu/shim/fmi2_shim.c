@@ -377,6 +377,8 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
         free_shim(s);
         return NULL;
     }
+    if (python_note()[0] != '\0') /* before pythonfmu imports the model: a missing module follows it */
+        emit(s, fmi2Warning, "logStatusWarning", python_note());
     /* pythonfmu makes a Python str of the name (it must be UTF-8) and never needs the importer's */
     s->inner = create_inner(s, MODEL_IDENTIFIER, fmi2CoSimulation, MODEL_GUID, path, visible);
     if (s->link_folder != NULL) /* the link goes with this instance: its component cannot serve another */

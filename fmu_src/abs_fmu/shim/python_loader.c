@@ -4,6 +4,7 @@
 #include "shim.h"
 
 #include <dlfcn.h>
+#include <link.h>
 #include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -39,6 +40,122 @@ static int environment_value(const char *file, const char *key, char *out, size_
     return found;
 }
 
+/* Python versions this shim can start (Py_SetProgramName: 3.8 to 3.12), newest first: the
+ * fallback's order after the recorded version. */
+static const char *const SUPPORTED_VERSIONS[] = {"3.12", "3.11", "3.10", "3.9", "3.8"};
+
+/* What the loader did that the importer should know (which Python it used instead of the recorded
+ * one): given to every instance's logger as a warning at fmi2Instantiate. "" when nothing. */
+static char python_note_text[9000];
+
+const char *python_note(void)
+{
+    return python_note_text;
+}
+
+/* The file a dlopen'ed library came from (its soname resolved by the dynamic loader). */
+static void library_path(void *lib, char *out, size_t out_size)
+{
+    struct link_map *map = NULL;
+
+    if (dlinfo(lib, RTLD_DI_LINKMAP, &map) == 0 && map != NULL && map->l_name != NULL && map->l_name[0])
+        snprintf(out, out_size, "%s", map->l_name);
+}
+
+/* The interpreter that goes with a libpython at lib_path, as program name: <prefix>/bin/python<version>
+ * for the lib in <prefix>/lib (pyenv, python.org builds) or <prefix>/lib/<multiarch> (Debian); else the
+ * bare name, and Python finds its prefix from its compiled-in one. */
+static void executable_for(const char *lib_path, const char *version, char *out, size_t out_size)
+{
+    char dir[4096];
+    char *slash;
+    int up;
+
+    snprintf(dir, sizeof(dir), "%s", lib_path);
+    for (up = 0; up < 3; up++) {
+        if ((slash = strrchr(dir, '/')) == NULL)
+            break;
+        *slash = '\0'; /* up 0: the lib's folder; 1: its parent; 2: the grandparent */
+        if (up > 0) {
+            snprintf(out, out_size, "%s/bin/python%s", dir, version);
+            if (access(out, X_OK) == 0)
+                return;
+        }
+    }
+    snprintf(out, out_size, "python%s", version);
+}
+
+/* Try one libpython: returns the handle with its file and its interpreter, or NULL. */
+static void *open_libpython(const char *name, const char *version, char *libpython, size_t lib_size,
+                            char *executable, size_t exe_size)
+{
+    void *lib = dlopen(name, RTLD_NOW | RTLD_GLOBAL);
+
+    if (lib == NULL)
+        return NULL;
+    snprintf(libpython, lib_size, "%s", name);
+    library_path(lib, libpython, lib_size);
+    executable_for(libpython, version, executable, exe_size);
+    return lib;
+}
+
+/* The recorded environment is missing: a libpython of this machine instead. $ABS_FMU_LIBPYTHON if set
+ * (that one or none); else libpython<recorded major.minor>.so.1.0 on the library path, then the other
+ * supported versions, newest first. The FMU's Python needs only the standard library and what it carries
+ * in resources/ (pythonfmu, abs_fmu, abs_physics); an FMU that needs more (numpy: the distributed tire)
+ * fails in its import with the note below in the log before it. */
+static void *fallback_libpython(const char *recorded, const char *file, char *libpython, size_t lib_size,
+                                char *executable, size_t exe_size, char *why, size_t why_size)
+{
+    const char *chosen = getenv("ABS_FMU_LIBPYTHON");
+    char version[16] = "", name[64];
+    const char *dot;
+    void *lib = NULL;
+    size_t i, n;
+
+    /* "3.11.7" -> "3.11" */
+    dot = strchr(recorded, '.');
+    dot = dot ? strchr(dot + 1, '.') : NULL;
+    n = dot ? (size_t)(dot - recorded) : strlen(recorded);
+    if (n < sizeof(version))
+        memcpy(version, recorded, n), version[n] = '\0';
+
+    if (chosen != NULL && chosen[0] != '\0') {
+        const char *base = strrchr(chosen, '/');
+        const char *v = strstr(base ? base : chosen, "libpython");
+        char chosen_version[16] = "";
+
+        if (v != NULL) /* "libpython3.11.so.1.0" -> "3.11" */
+            sscanf(v, "libpython%15[0-9.]", chosen_version);
+        n = strlen(chosen_version);
+        if (n > 0 && chosen_version[n - 1] == '.')
+            chosen_version[n - 1] = '\0';
+        lib = open_libpython(chosen, chosen_version[0] ? chosen_version : version, libpython, lib_size,
+                             executable, exe_size);
+        if (lib == NULL)
+            snprintf(why, why_size, "the Python environment this FMU was built with is missing (%s), and "
+                     "ABS_FMU_LIBPYTHON=%s cannot be loaded: %s", file, chosen, dlerror());
+        return lib;
+    }
+    if (version[0] != '\0') {
+        snprintf(name, sizeof(name), "libpython%s.so.1.0", version);
+        lib = open_libpython(name, version, libpython, lib_size, executable, exe_size);
+    }
+    for (i = 0; lib == NULL && i < sizeof(SUPPORTED_VERSIONS) / sizeof(*SUPPORTED_VERSIONS); i++) {
+        if (strcmp(SUPPORTED_VERSIONS[i], version) == 0)
+            continue;
+        snprintf(name, sizeof(name), "libpython%s.so.1.0", SUPPORTED_VERSIONS[i]);
+        lib = open_libpython(name, SUPPORTED_VERSIONS[i], libpython, lib_size, executable, exe_size);
+    }
+    if (lib == NULL)
+        snprintf(why, why_size, "the Python environment this FMU was built with is missing (%s), and this "
+                 "machine has no libpython of Python 3.8 to 3.12 on its library path: install one (Debian: "
+                 "apt install libpython3-dev or libpython%s), point ABS_FMU_LIBPYTHON at one, rebuild the FMU "
+                 "with build_fmu.py in an environment of this machine, or load it from a Python process",
+                 file, version[0] ? version : "3.11");
+    return lib;
+}
+
 /* Make sure an initialised Python runs in this process before pythonfmu's
  * library loads. fmu_root is the FMU's unpacked folder.
  *
@@ -48,9 +165,11 @@ static int environment_value(const char *file, const char *key, char *out, size_
  * Python imports are not linked to libpython and resolve its symbols in the
  * global scope -- and initialised the way `executable` would start: its
  * pyvenv.cfg and site-packages, not whatever `python3` comes first on PATH.
- * PYTHON* environment variables and the user site are ignored so that the
- * environment is the recorded one. The interpreter is never finalised:
- * CPython with numpy cannot be initialised twice in one process. */
+ * Where that environment is missing (the FMU was copied to another machine, or
+ * its build venv was deleted), a libpython of this machine is used instead
+ * (fallback_libpython) and a note says which. PYTHON* environment variables and
+ * the user site are ignored. The interpreter is never finalised: CPython with
+ * numpy cannot be initialised twice in one process. */
 static int load_python(const char *fmu_root, char *why, size_t why_size)
 {
     typedef int is_initialized_t(void);
@@ -58,7 +177,8 @@ static int load_python(const char *fmu_root, char *why, size_t why_size)
     typedef void set_program_name_t(const wchar_t *);
     typedef void initialize_ex_t(int);
     typedef void *save_thread_t(void);
-    char file[4200], libpython[4096], executable[4096];
+    char file[4200], libpython[4096], executable[4096], version[64] = "";
+    char recorded_exe[4096] = "", recorded_lib[4096] = "";
     is_initialized_t *is_initialized;
     decode_locale_t *decode_locale;
     set_program_name_t *set_program_name;
@@ -66,29 +186,36 @@ static int load_python(const char *fmu_root, char *why, size_t why_size)
     save_thread_t *save_thread;
     wchar_t *program;
     int *flag;
-    void *lib;
+    void *lib = NULL;
 
     *(void **)&is_initialized = dlsym(RTLD_DEFAULT, "Py_IsInitialized");
     if (is_initialized != NULL && is_initialized())
         return 1;
 
     snprintf(file, sizeof(file), "%s/%s", fmu_root, ENVIRONMENT_FILE);
-    if (!environment_value(file, "libpython", libpython, sizeof(libpython)) ||
-        !environment_value(file, "executable", executable, sizeof(executable))) {
+    if (!environment_value(file, "libpython", recorded_lib, sizeof(recorded_lib)) ||
+        !environment_value(file, "executable", recorded_exe, sizeof(recorded_exe))) {
         snprintf(why, why_size, "this process runs no Python and %s does not name the Python "
                  "environment to use (libpython=, executable=): rebuild the FMU with build_fmu.py", file);
         return 0;
     }
-    if (access(executable, X_OK) != 0) {
-        snprintf(why, why_size, "the Python environment this FMU was built with is missing: %s "
-                 "(recorded in %s); rebuild the FMU with build_fmu.py in an environment of this "
-                 "machine, or load it from a Python process", executable, file);
-        return 0;
-    }
-    lib = dlopen(libpython, RTLD_NOW | RTLD_GLOBAL);
-    if (lib == NULL) {
-        snprintf(why, why_size, "cannot load the Python library recorded in %s: %s", file, dlerror());
-        return 0;
+    environment_value(file, "version", version, sizeof(version));
+    if (access(recorded_exe, X_OK) == 0 && (lib = dlopen(recorded_lib, RTLD_NOW | RTLD_GLOBAL)) != NULL) {
+        snprintf(libpython, sizeof(libpython), "%s", recorded_lib);
+        snprintf(executable, sizeof(executable), "%s", recorded_exe);
+    } else {
+        char where[8400];
+
+        snprintf(where, sizeof(where), "%s, recorded in %s",
+                 access(recorded_exe, X_OK) != 0 ? recorded_exe : recorded_lib, file);
+        lib = fallback_libpython(version, where, libpython, sizeof(libpython), executable, sizeof(executable),
+                                 why, why_size);
+        if (lib == NULL)
+            return 0;
+        snprintf(python_note_text, sizeof(python_note_text), "the Python environment this FMU was built with "
+                 "is missing (%s, Python %s): using %s (as %s) found on this machine; a module this FMU needs "
+                 "beyond the standard library and its resources/ must be installed for that Python",
+                 where, version[0] ? version : "?", libpython, executable);
     }
     *(void **)&is_initialized = dlsym(lib, "Py_IsInitialized");
     *(void **)&decode_locale = dlsym(lib, "Py_DecodeLocale");

@@ -45,6 +45,10 @@ extern InnerFunctions inner;
  * with the reason in why. */
 int load_inner(char *why, size_t why_size);
 
+/* What the loader did that the importer should know (the Python it used where the recorded environment is
+ * missing), or "": fmi2Instantiate gives it to every instance's logger as a warning. */
+const char *python_note(void);
+
 /* ---------------------------------------------------------- variables.c */
 
 /* One ScalarVariable of the modelDescription.xml the builder compiled in (model_table.h). */

@@ -7,6 +7,7 @@ pythonfmu's own library fails in that host, and an FMU whose recorded environmen
 fails with a message that says what to do, not a crash.
 """
 
+import json
 import subprocess
 import sys
 import sysconfig
@@ -31,12 +32,16 @@ def test_c_host_matches_fmpy(built_fmus, model, path_name):
     assert result.passed, result.detail
     host = result.host
     assert host.python_before == "none"  # the host process had no Python of its own
-    # ... and the FMU brought the environment it was built with: this one, with its numpy
+    # ... and the FMU brought the environment it was built with: this one; the distributed tire its numpy,
+    # the others none (they need only the standard library: issue 12)
     env = recorded_environment(built_fmus[model])
     assert Path(host.python_after).resolve() == Path(env["libpython"]).resolve()
     site = Path(numpy.__file__).resolve().parents[1]
     numpy_files = [m for m in host.mapped if "/numpy" in m]
-    assert numpy_files and all(site in Path(m).resolve().parents for m in numpy_files)
+    if model in NEEDS_NUMPY:
+        assert numpy_files and all(site in Path(m).resolve().parents for m in numpy_files)
+    else:
+        assert not numpy_files
 
 
 def test_side_by_side_instances_differ(built_fmus):
@@ -116,7 +121,8 @@ def test_with_the_build_environment_gone_an_fmu_runs_on_a_python_of_this_machine
     # the importer is told which Python ran instead of the recorded one, as a warning of each instance
     assert "[logStatusWarning] instance0 (status 1): the Python environment this FMU was built with is missing " \
            "(/nonexistent/venv/bin/python" in result.host.stderr
-    assert f"using {libpython}" in result.host.stderr or f"using {libpython.resolve()}" in result.host.stderr
+    used = result.host.stderr.split("): using ", 1)[1].split(" (as ", 1)[0]
+    assert Path(used).resolve() == libpython.resolve()
 
 
 def test_with_the_build_environment_gone_the_distributed_tire_says_what_it_misses(built_fmus, tmp_path):
@@ -229,3 +235,38 @@ def test_pythonfmu_binary_alone_fails_in_a_c_host(built_fmus, tmp_path):
 def test_c_host_rejects_an_incomplete_script():
     done = subprocess.run([str(host_executable())], input="instances 2\n", capture_output=True, text=True)
     assert done.returncode == 2 and "incomplete script" in done.stderr
+
+
+@pytest.mark.parametrize("model", ["PIController", "SlidingModeController"])
+def test_a_controller_carries_the_lambda_star_table_of_every_preset(built_fmus, model):
+    """Computed at build time (numpy), equal to the table computed here: the FMU needs no numpy for them."""
+    import json
+
+    from abs_cosim.build.builder import load_slave_class
+    from abs_physics.presets import apply_preset
+
+    shipped = json.loads(zipfile.ZipFile(built_fmus[model]).read("resources/peak-tables.json"))
+    slave = load_slave_class(model)
+    starts = {v.name: v.start for v in slave.VARIABLES if v.kind == "parameter"}
+    keys = set()
+    for preset in slave.PRESETS:
+        table = slave.PHYSICS.from_values(apply_preset(dict(starts, preset=preset), slave.PRESETS,
+                                                       slave.DEFAULT_PRESET)).table
+        assert shipped[table.key] == table.columns(), preset
+        assert len(table.speeds) == 1600 and table.speeds[0] == 0.05
+        keys.add(table.key)
+    assert keys == set(shipped)
+
+
+def test_a_controller_without_numpy_off_its_presets_says_what_it_needs(built_fmus, venv_without_numpy, tmp_path):
+    from fmpy import extract
+
+    from abs_cosim.conformance import stdlib_host
+
+    folder = Path(extract(str(built_fmus["PIController"]), str(tmp_path / "pi")))
+    done = subprocess.run([str(venv_without_numpy), stdlib_host.__file__, str(folder), "3", "0.001", "theta_hat=0.5"],
+                          capture_output=True, text=True, timeout=300, env={"PATH": SYSTEM_PATH, "LANG": "C.UTF-8"})
+    got = json.loads(done.stdout) if done.returncode == 0 else pytest.fail(done.stderr)
+    messages = " | ".join(entry["message"] for entry in got["log"])
+    assert "theta_hat = 0.5" in messages and "needs numpy, which this Python lacks" in messages, messages
+    assert got["statuses"].get("fmi2ExitInitializationMode", 0) >= 3 or not got["instantiated"]

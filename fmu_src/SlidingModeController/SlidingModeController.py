@@ -3,10 +3,14 @@
 Thin adapter: ports and parameters here, the physics is ``abs_physics.sliding_mode.SlidingModeController``.
 """
 
+from pathlib import Path
+
 from abs_fmu.controller import SAMPLING_PARAMETERS, SampledController, controller_inputs, torque_outputs
+from abs_fmu.peak_tables import peak_tables_file
 from abs_fmu.slave import Var
 from abs_fmu.tire import CONTROLLER_LUGRE_PARAMETERS
 from abs_physics import sliding_mode
+from abs_physics.lugre_steady import PEAK_TABLES_FILE, register_peak_tables
 from abs_physics.presets import SMC_PRESETS
 
 _D = SMC_PRESETS["thesis-as-coded"].values
@@ -48,3 +52,12 @@ class SlidingModeController(SampledController):
             description="the lambda_max curve: 2 = eq. 3.4.11 (Appendix D), 1 = Appendix C's"),
         *CONTROLLER_LUGRE_PARAMETERS,
     )
+
+    @classmethod
+    def resource_files(cls) -> dict[str, bytes]:
+        """What the builder adds under resources/: lambda* of every preset, so that no numpy is needed."""
+        return peak_tables_file(cls)
+
+
+# the tables this FMU's build computed (in resources/, beside this file; none when built from source)
+register_peak_tables(Path(__file__).with_name(PEAK_TABLES_FILE))

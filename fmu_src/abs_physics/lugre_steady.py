@@ -25,11 +25,13 @@ inf/inf of a locked wheel (|eta| -> inf, phi -> 0, mu -> sgn(v_r) g~ + sigma2 v_
 
 from __future__ import annotations
 
+import json
 import math
 from dataclasses import dataclass
 from functools import lru_cache
+from pathlib import Path
 
-from .errors import require_choice, require_range
+from .errors import ParameterError, require_choice, require_range
 from .lugre import LuGreParams, sign, stribeck, stribeck_array, viscous
 from .presets import DEFAULT_LUGRE_PRESET, LUGRE_PRESETS, lugre_params
 from .slip import braking_kinematics
@@ -101,12 +103,48 @@ def braking_mu(slip, v, theta, p: LuGreParams, edges: int = 2):
     return -steady_mu_array(v_r, rim_speed, theta, p, edges)
 
 
+#: resources/ file of an FMU whose build computed its controllers' lambda* tables (``register_peak_tables``)
+PEAK_TABLES_FILE = "peak-tables.json"
+#: tables shipped with the FMUs loaded in this process: peak_table_key(...) -> [speeds, slips, mus]
+_SHIPPED: dict[str, list] = {}
+
+
+def peak_table_key(p: LuGreParams, edges: int, theta: float, slip_max: float = 1.0) -> str:
+    """What a lambda* table depends on, as text (float reprs round-trip exactly)."""
+    return repr((p, int(edges), float(theta), float(slip_max)))
+
+
+def register_peak_tables(path) -> None:
+    """Make the lambda* tables an FMU's build computed (its PEAK_TABLES_FILE) known to ``peak_table``.
+
+    Computing a table takes numpy (the golden-section search runs over all speeds at once, ~0.4 s);
+    an FMU ships the tables of its presets so that it needs only the standard library (issue 12)."""
+    try:
+        _SHIPPED.update(json.loads(Path(path).read_text()))
+    except FileNotFoundError:
+        pass
+
+
 @lru_cache(maxsize=32)
 def peak_table(p: LuGreParams, edges: int, theta: float, slip_max: float = 1.0):
-    """lambda*(v), mu_peak(v) of the braking curve, tabulated (``peak.PeakTable``) and shared."""
+    """lambda*(v), mu_peak(v) of the braking curve, tabulated (``peak.PeakTable``) and shared: the shipped
+    table where there is one, else computed (with numpy)."""
     from .peak import PeakTable
 
-    return PeakTable(lambda s, v: braking_mu(s, v, theta, p, edges), slip_max)
+    key = peak_table_key(p, edges, theta, slip_max)
+    if key in _SHIPPED:
+        table = PeakTable.from_columns(*_SHIPPED[key])
+    else:
+        try:
+            import numpy  # noqa: F401
+        except ImportError:
+            raise ParameterError(
+                "theta_hat", theta, "the values of a preset (this FMU carries lambda* tables for those)",
+                "computing lambda* for other values of theta_hat, patch_edges or the controller's LuGre "
+                "parameters needs numpy, which this Python lacks: install numpy for it") from None
+        table = PeakTable(lambda s, v: braking_mu(s, v, theta, p, edges), slip_max)
+    table.key = key
+    return table
 
 
 def believed_peak_table(p: LuGreParams, values: dict):

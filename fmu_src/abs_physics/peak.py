@@ -9,14 +9,13 @@ then a golden-section search inside the bracket, all vectorised over v.
 
 from __future__ import annotations
 
+import math
 from typing import Callable
-
-import numpy as np
 
 from .errors import require_range
 from .tables import interpolate
 
-_INV_PHI = (np.sqrt(5.0) - 1.0) / 2.0  # 1/golden ratio
+_INV_PHI = (math.sqrt(5.0) - 1.0) / 2.0  # 1/golden ratio (sqrt correctly rounded: numpy's value)
 
 
 def peak(curve: Callable, v, slip_max: float = 1.0, scan: int = 400, tol: float = 1e-10):
@@ -27,6 +26,8 @@ def peak(curve: Callable, v, slip_max: float = 1.0, scan: int = 400, tol: float 
     slip_max : the upper slip bound lambda-bar of section 3.4
     Returns (slip_peak, mu_peak) with the shape of v.
     """
+    import numpy as np  # arrays over v: here only, so that a table shipped with an FMU needs no numpy
+
     require_range("slip_max", slip_max, 0.0, 1.0, lo_open=True)
     v = np.asarray(v, dtype=float)
     vv = v.reshape(-1, 1)
@@ -66,11 +67,23 @@ class PeakTable:
 
     def __init__(self, curve: Callable, slip_max: float = 1.0, v_min: float = 0.05, v_max: float = 80.0,
                  dv: float = 0.05):
+        import numpy as np
+
         require_range("v_max", v_max, v_min, None, lo_open=True)
         speeds = np.arange(v_min, v_max + dv / 2, dv)
         slips, mus = peak(curve, speeds, slip_max)
         # looked up one speed at a time (a controller's sample): plain floats, no numpy per lookup
         self.speeds, self.slips, self.mus = tuple(speeds.tolist()), tuple(slips.tolist()), tuple(mus.tolist())
+
+    @classmethod
+    def from_columns(cls, speeds, slips, mus) -> "PeakTable":
+        """A table computed before (an FMU's build ships it): the same lookups, no numpy."""
+        table = cls.__new__(cls)
+        table.speeds, table.slips, table.mus = tuple(map(float, speeds)), tuple(map(float, slips)), tuple(map(float, mus))
+        return table
+
+    def columns(self) -> list[list[float]]:
+        return [list(self.speeds), list(self.slips), list(self.mus)]
 
     def slip(self, v: float) -> float:
         return interpolate(v, self.speeds, self.slips)

@@ -311,6 +311,8 @@ def build_model(model: str, dest: Path = DEFAULT_DEST, force: bool = False, src:
                 "python": sys.version.split()[0], "platform": PLATFORM}
         entries["resources/build-info.json"] = json.dumps(info, indent=2, sort_keys=True).encode()
         entries["resources/python-environment.txt"] = python_environment_text(python_environment())
+        for name, data in getattr(slave, "resource_files", dict)().items():  # e.g. a controller's lambda* tables
+            entries[f"resources/{name}"] = data
         slopes = getattr(slave, "EXAMPLE_INPUTS", {})
         entries["resources/example-inputs.json"] = json.dumps(
             {"about": "input slopes [unit/s] from the start values: the conformance checks' experiment",

@@ -34,11 +34,35 @@ def _drop_fmu_resources_from_path() -> None:
 
 
 _drop_fmu_resources_from_path()
+import abs_physics  # noqa: E402,F401  (pinned now, from the installed copy: its __init__ costs only errors.py)
 
-from .engines.master import CoSimulation, SimulationError  # noqa: E402
-from .engines.reference import Reference  # noqa: E402
-from .system.results import Result  # noqa: E402
-from .engines.simulation import ENGINES, simulate  # noqa: E402
-from .system.assembly import System  # noqa: E402
+# The public names, each imported on first use (PEP 562): ``import abs_cosim`` (and so every
+# ``abs-cosim`` command, whose module lives in this package) then costs no numpy, FMPy, scipy or
+# matplotlib until something needs them. ``from abs_cosim import System`` works as before.
+_EXPORTS = {
+    "CoSimulation": ".engines.master",
+    "ENGINES": ".engines.simulation",
+    "Reference": ".engines.reference",
+    "Result": ".system.results",
+    "SimulationError": ".engines.master",
+    "System": ".system.assembly",
+    "simulate": ".engines.simulation",
+}
 
 __all__ = ["CoSimulation", "ENGINES", "Reference", "Result", "SimulationError", "System", "simulate", "__version__"]
+
+
+def __getattr__(name: str):
+    """Import a public name's module the first time the name is asked for, and keep the name here."""
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    from importlib import import_module
+
+    value = getattr(import_module(module, __name__), name)
+    globals()[name] = value  # the next lookup is a plain attribute, not this function
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))

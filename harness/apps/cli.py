@@ -207,7 +207,7 @@ def format_metrics(values: dict) -> str:
 
 
 def _run(args) -> int:
-    from ..measure import metrics, plots
+    from ..measure import metrics
     from ..engines.master import SimulationError
     from .progress import progress
     from ..engines.simulation import prepare, simulate
@@ -226,6 +226,8 @@ def _run(args) -> int:
             raise
         result.files = dict(result.write(out), figures=[])
         if not args.no_plots:
+            from ..measure import plots  # matplotlib only when there are figures to draw
+
             result.files["figures"] = plots.stop_figures(result, system, out, metrics.reference_slip(result, system))
     summary = result.summary()
     if args.json:

@@ -14,7 +14,6 @@ for the co-simulation's error: no communication step, no zero-order hold.
 from __future__ import annotations
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from abs_physics.registry import MODELS
 
@@ -103,6 +102,8 @@ class Reference:
 
     # ------------------------------------------------------------------ run
     def run(self, overrides: dict | None = None, progress=None) -> Result:
+        from scipy.integrate import solve_ivp  # here, not at the top: scipy.integrate costs ~0.3 s to import
+
         sc = self.system.scenario
         self._build(overrides)
         columns = recorded_columns(self.system, self.extra_record)  # the co-simulation's columns

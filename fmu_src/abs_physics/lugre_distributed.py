@@ -33,7 +33,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.special import gammaln
 
 from . import slip
 from .errors import ParameterError, require_choice, require_range
@@ -72,6 +71,8 @@ class PatchGrid:
 
 def patch_grid(n_cells: int, L: float, edges: int = 2, load: int = 0) -> PatchGrid:
     """Build the patch discretisation; raises ParameterError on a bad N, L, edges or load."""
+    from scipy.special import gammaln  # here: scipy.special costs ~0.25 s to import, and only this tire needs it
+
     require_range("n_cells", n_cells, 1, N_CELLS_MAX, why="the state has one value per cell")
     if int(n_cells) != n_cells:
         raise ParameterError("n_cells", n_cells, f"whole numbers in [1, {N_CELLS_MAX}]")

@@ -16,7 +16,11 @@ Then each command once more under ``python -X importtime``: the time its imports
 top-level imports, as CPython reports them; importtime's own overhead included) and which of the heavy
 packages it imported (matplotlib, scipy.integrate, ...), which ``run --no-plots`` should not need.
 
+``--baseline PYTHON`` measures the same commands with another checkout's environment too (its venv's
+python and abs-cosim), interleaved with this one's, for a before/after on the same moment of the machine.
+
     python benchmarks/startup.py [--repeat 15] [--run-repeat 3] [--scenario panic-dry]
+                                 [--baseline OTHER/.venv/bin/python --baseline-label main]
 """
 
 from __future__ import annotations
@@ -41,18 +45,19 @@ HEAVY = ("matplotlib", "scipy.integrate", "scipy.optimize", "scipy.special", "pa
          "distributed", "jinja2", "markdown", "PIL")
 
 
-def cli() -> list[str]:
-    """The ``abs-cosim`` console script of this environment (else ``python -m abs_cosim``, the same main)."""
-    script = Path(sys.executable).with_name("abs-cosim")
-    return [str(script)] if script.is_file() else [sys.executable, "-m", "abs_cosim"]
+def cli(python: Path) -> list[str]:
+    """The ``abs-cosim`` console script of ``python``'s environment (else ``python -m abs_cosim``, the same
+    main)."""
+    script = Path(python).with_name("abs-cosim")
+    return [str(script)] if script.is_file() else [str(python), "-m", "abs_cosim"]
 
 
-def commands(scenario: str, out: Path) -> dict[str, list[str]]:
-    """What is measured: a label (as the table shows it) and its argv."""
-    run = [*cli(), "run", scenario, "--no-plots"]
+def commands(python: Path, scenario: str, out: Path) -> dict[str, list[str]]:
+    """What is measured: a label (as the table shows it) and its argv, in ``python``'s environment."""
+    run = [*cli(python), "run", scenario, "--no-plots"]
     return {
-        "python -c pass": [sys.executable, "-c", "pass"],
-        'python -c "import abs_cosim"': [sys.executable, "-c", "import abs_cosim"],
+        "python -c pass": [str(python), "-c", "pass"],
+        'python -c "import abs_cosim"': [str(python), "-c", "import abs_cosim"],
         f"abs-cosim run {scenario} --no-plots": [*run, "--out", str(out / "cosim")],
         f"abs-cosim run {scenario} --no-plots --engine fmpy-ssp": [*run, "--engine", "fmpy-ssp",
                                                                    "--out", str(out / "fmpy-ssp")],
@@ -80,39 +85,51 @@ def import_profile(argv: list[str], env: dict) -> tuple[float, list[str]]:
     return total_us * 1e-6, [h for h in HEAVY if h in names]
 
 
-def measure(scenario: str, repeat: int, run_repeat: int) -> dict:
+def measure(pythons: dict[str, Path], scenario: str, repeat: int, run_repeat: int) -> dict:
+    """{(checkout, command): wall median, runs, import profile} for each checkout's interpreter, every
+    command of every checkout interleaved."""
     env = dict(os.environ)
     for name in ("PYTHONPROFILEIMPORTTIME", "PYTHONDONTWRITEBYTECODE"):  # bytecode caches as a user has them
         env.pop(name, None)
     with tempfile.TemporaryDirectory(prefix="abs_cosim_startup_") as tmp:
-        cmds = commands(scenario, Path(tmp))
+        cmds = {(checkout, label): argv for checkout, python in pythons.items()
+                for label, argv in commands(python, scenario, Path(tmp) / checkout).items()}
         for argv in cmds.values():  # once unmeasured: FMUs built if stale, bytecode compiled, files cached
             _wall(argv, env)
-        walls = {label: [] for label in cmds}
+        walls = {key: [] for key in cmds}
         for i in range(max(repeat, run_repeat)):
-            for label, argv in cmds.items():
+            for key, argv in cmds.items():
                 if i < (run_repeat if "run" in argv else repeat):
-                    walls[label].append(_wall(argv, env))
-        profiles = {label: import_profile(argv, env) for label, argv in cmds.items()}
-    return {label: {"wall_s": statistics.median(w), "runs": len(w), "imports_s": profiles[label][0],
-                    "heavy": profiles[label][1]} for label, w in walls.items()}
+                    walls[key].append(_wall(argv, env))
+        profiles = {key: import_profile(argv, env) for key, argv in cmds.items()}
+    return {key: {"wall_s": statistics.median(w), "runs": len(w), "imports_s": profiles[key][0],
+                  "heavy": profiles[key][1]} for key, w in walls.items()}
 
 
 def report(m: dict, scenario: str) -> str:
-    lines = ["| command | runs | wall, median [s] | its imports (-X importtime, one run) [s] | heavy packages imported |",
-             "|---|---|---|---|---|"]
-    for label, r in m.items():
-        lines.append(f"| `{label}` | {r['runs']} | {r['wall_s']:.3f} | {r['imports_s']:.3f} | "
+    checkouts = list(dict.fromkeys(checkout for checkout, _ in m))
+    table = ["| checkout | command | runs | wall, median [s] | its imports (-X importtime, one run) [s] "
+             "| heavy packages imported |", "|---|---|---|---|---|---|"]
+    for (checkout, label), r in m.items():
+        table.append(f"| {checkout} | `{label}` | {r['runs']} | {r['wall_s']:.3f} | {r['imports_s']:.3f} | "
                      f"{', '.join(r['heavy']) or 'none'} |")
-    bare, package = (m[k]["wall_s"] for k in ("python -c pass", 'python -c "import abs_cosim"'))
-    ours, ssp = (m[k]["wall_s"] for k in (f"abs-cosim run {scenario} --no-plots",
-                                          f"abs-cosim run {scenario} --no-plots --engine fmpy-ssp"))
-    verdict = "met" if package <= TARGET_IMPORT_S else f"**missed** by {package - TARGET_IMPORT_S:.3f} s"
-    lines += ["", f"`import abs_cosim` in a new process: {package:.3f} s, of which the interpreter alone "
-                  f"{bare:.3f} s (target ≤ {TARGET_IMPORT_S:g} s: {verdict}). The whole `run {scenario} --no-plots` "
-                  f"process in our master: {ours:.2f} s, in FMPy's simulate_ssp {ssp:.2f} s: "
-                  f"{ssp / ours:.2f}× ours."]
-    return "\n".join(lines) + "\n"
+    package, run, ssp = ('python -c "import abs_cosim"', f"abs-cosim run {scenario} --no-plots",
+                         f"abs-cosim run {scenario} --no-plots --engine fmpy-ssp")
+    sentences = []
+    for checkout in checkouts:
+        wall = {k: m[checkout, k]["wall_s"] for k in ("python -c pass", package, run, ssp)}
+        verdict = ("met" if wall[package] <= TARGET_IMPORT_S
+                   else f"**missed** by {wall[package] - TARGET_IMPORT_S:.3f} s")
+        sentences.append(f"{checkout}: `import abs_cosim` in a new process {wall[package]:.3f} s, of which the "
+                         f"interpreter alone {wall['python -c pass']:.3f} s (target ≤ {TARGET_IMPORT_S:g} s: "
+                         f"{verdict}). The whole `run {scenario} --no-plots` process: {wall[run]:.2f} s in our "
+                         f"master, {wall[ssp]:.2f} s in FMPy's simulate_ssp ({wall[ssp] / wall[run]:.2f}× ours).")
+    if len(checkouts) == 2:
+        base, this = checkouts
+        faster = {k: m[base, k]["wall_s"] / m[this, k]["wall_s"] for k in (package, run)}
+        sentences.append(f"{this} against {base}, side by side: `import abs_cosim` {faster[package]:.1f}× as "
+                         f"fast, `run {scenario} --no-plots` {faster[run]:.2f}× as fast.")
+    return "\n".join(table) + "\n\n" + "\n\n".join(sentences) + "\n"
 
 
 def main(argv=None) -> int:
@@ -121,11 +138,17 @@ def main(argv=None) -> int:
     parser.add_argument("--repeat", type=int, default=15, help="runs of each python -c command")
     parser.add_argument("--run-repeat", type=int, default=3, help="runs of each abs-cosim run command")
     parser.add_argument("--scenario", default="panic-dry")
+    parser.add_argument("--baseline", type=Path, metavar="PYTHON",
+                        help="also measure, interleaved, the python of another checkout's environment")
+    parser.add_argument("--baseline-label", default="baseline", help="that checkout's name in the table")
+    parser.add_argument("--label", default="this checkout", help="this checkout's name in the table")
     parser.add_argument("--docs", type=Path, default=DOCS, help="the docs folder to write into")
     args = parser.parse_args(argv)
     DOCS = args.docs
-    m = measure(args.scenario, args.repeat, args.run_repeat)
-    body = (f"{measured()}. Each command a new process, median of its runs, the commands interleaved "
+    pythons = {args.baseline_label: args.baseline} if args.baseline else {}
+    pythons[args.label] = Path(sys.executable)
+    m = measure(pythons, args.scenario, args.repeat, args.run_repeat)
+    body = (f"{measured()}. Each command a new process, median of its runs, every command interleaved "
             f"(after one unmeasured run of each):\n\n" + report(m, args.scenario))
     write_page(DOCS, SECTION, body)
     return 0

@@ -1,0 +1,247 @@
+#!/usr/bin/env python3
+"""Cost of one FMI call of every FMU, as a bare ctypes host sees it (run on demand; issue 12 item 7).
+
+For every FMU in dist/ (and a trivial pythonfmu FMU, the floor): its binary loaded with ctypes, one
+instance made through fmi2Instantiate with C callbacks, set up and initialised, then ``--calls`` (default
+20 000) rounds of, interleaved,
+
+* fmi2SetReal of all its Real inputs (their start values),
+* fmi2GetReal of all its Real outputs,
+* fmi2DoStep of 1 ms,
+
+each call timed alone with ``time.perf_counter_ns``; the table gives the medians. Every ``--reset`` steps
+(default 100: 0.1 s, the span of the default experiments) the instance is reset and initialised again,
+untimed, so that no model runs far outside the states its inputs make. The empty timer (two
+perf_counter_ns calls with nothing between) is measured in the same loop and given in the page, not
+subtracted.
+
+The floor: a pythonfmu slave with one Real input, one Real output (the input) and a doStep that returns
+True, built in a temporary folder with pythonfmu's own builder and binary (no shim): what any pythonfmu
+FMU costs per call before its model does anything.
+
+    python benchmarks/fmu_calls.py [--calls N] [--fmus QuarterCar,PIController] [--no-floor]
+"""
+
+from __future__ import annotations
+
+import argparse
+import ctypes
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+import xml.etree.ElementTree as ET
+import zipfile
+from pathlib import Path
+
+from machine import measured, write_page
+
+ROOT = Path(__file__).resolve().parents[1]
+DOCS = ROOT / "docs"
+STEP = 1e-3
+#: the issue's targets [µs]: a get or set of all ports; a doStep of every FMU but the distributed tire
+TARGET_PORTS, TARGET_STEP, STEP_EXEMPT = 2.5, 3.0, ("LuGreDistributedTire",)
+
+fmi2Component = ctypes.c_void_p
+LOGGER = ctypes.CFUNCTYPE(None, ctypes.c_void_p, ctypes.c_char_p, ctypes.c_int, ctypes.c_char_p, ctypes.c_char_p)
+ALLOCATE = ctypes.CFUNCTYPE(ctypes.c_void_p, ctypes.c_size_t, ctypes.c_size_t)
+FREE = ctypes.CFUNCTYPE(None, ctypes.c_void_p)
+STEP_FINISHED = ctypes.CFUNCTYPE(None, ctypes.c_void_p, ctypes.c_int)
+
+
+class Callbacks(ctypes.Structure):
+    _fields_ = [("logger", LOGGER), ("allocateMemory", ALLOCATE), ("freeMemory", FREE),
+                ("stepFinished", STEP_FINISHED), ("componentEnvironment", ctypes.c_void_p)]
+
+
+_libc = ctypes.CDLL(None)
+_libc.calloc.restype, _libc.calloc.argtypes = ctypes.c_void_p, [ctypes.c_size_t, ctypes.c_size_t]
+_libc.free.argtypes = [ctypes.c_void_p]
+
+
+def _log(env, instance, status, category, message):
+    if status >= 3:  # fmi2Error and worse: a benchmark of failing calls measures nothing
+        print(f"  [{instance.decode()}] {category.decode()}: {message.decode(errors='replace')}", file=sys.stderr)
+
+
+CALLBACKS = Callbacks(LOGGER(_log), ALLOCATE(lambda n, size: _libc.calloc(n, size)),
+                      FREE(lambda p: _libc.free(p)), STEP_FINISHED(0), None)
+
+
+class Instance:
+    """One FMU unpacked into ``folder``, its binary loaded with ctypes and one instance of it, initialised."""
+
+    def __init__(self, fmu: Path, folder: Path):
+        with zipfile.ZipFile(fmu) as z:
+            z.extractall(folder)
+        md = ET.parse(folder / "modelDescription.xml").getroot()
+        self.name = md.find("CoSimulation").get("modelIdentifier")
+        reals = [(int(v.get("valueReference")), v.get("causality"), v.find("Real"))
+                 for v in md.iter("ScalarVariable") if v.find("Real") is not None]
+        inputs = [(vr, float(r.get("start"))) for vr, causality, r in reals if causality == "input"]
+        outputs = [vr for vr, causality, _ in reals if causality == "output"]
+        self.n_in, self.n_out = len(inputs), len(outputs)
+        self.in_vr = (ctypes.c_uint * len(inputs))(*(vr for vr, _ in inputs))
+        self.in_val = (ctypes.c_double * len(inputs))(*(x for _, x in inputs))
+        self.out_vr = (ctypes.c_uint * len(outputs))(*outputs)
+        self.out_val = (ctypes.c_double * len(outputs))()
+        lib = ctypes.CDLL(str(folder / "binaries" / "linux64" / f"{self.name}.so"))
+        self.lib = lib
+        lib.fmi2Instantiate.restype = fmi2Component
+        lib.fmi2Instantiate.argtypes = [ctypes.c_char_p, ctypes.c_int, ctypes.c_char_p, ctypes.c_char_p,
+                                        ctypes.POINTER(Callbacks), ctypes.c_int, ctypes.c_int]
+        for f in ("fmi2SetupExperiment", "fmi2EnterInitializationMode", "fmi2ExitInitializationMode",
+                  "fmi2Reset", "fmi2Terminate", "fmi2FreeInstance", "fmi2SetReal", "fmi2GetReal", "fmi2DoStep"):
+            getattr(lib, f).restype = ctypes.c_int
+        lib.fmi2SetupExperiment.argtypes = [fmi2Component, ctypes.c_int, ctypes.c_double, ctypes.c_double,
+                                            ctypes.c_int, ctypes.c_double]
+        for f in ("fmi2EnterInitializationMode", "fmi2ExitInitializationMode", "fmi2Reset", "fmi2Terminate"):
+            getattr(lib, f).argtypes = [fmi2Component]
+        lib.fmi2FreeInstance.argtypes = [fmi2Component]
+        lib.fmi2FreeInstance.restype = None
+        lib.fmi2SetReal.argtypes = [fmi2Component, ctypes.POINTER(ctypes.c_uint), ctypes.c_size_t,
+                                    ctypes.POINTER(ctypes.c_double)]
+        lib.fmi2GetReal.argtypes = lib.fmi2SetReal.argtypes
+        lib.fmi2DoStep.argtypes = [fmi2Component, ctypes.c_double, ctypes.c_double, ctypes.c_int]
+        self.c = lib.fmi2Instantiate(self.name.encode(), 1, md.get("guid").encode(),
+                                     (folder / "resources").as_uri().encode(), ctypes.byref(CALLBACKS), 0, 0)
+        if not self.c:
+            raise RuntimeError(f"{self.name}: fmi2Instantiate failed")
+        self.initialise()
+
+    def _ok(self, status: int, what: str) -> None:
+        if status > 1:
+            raise RuntimeError(f"{self.name}: {what} returned status {status}")
+
+    def initialise(self) -> None:
+        lib, c = self.lib, self.c
+        self._ok(lib.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), "fmi2SetupExperiment")
+        self._ok(lib.fmi2EnterInitializationMode(c), "fmi2EnterInitializationMode")
+        self._ok(lib.fmi2ExitInitializationMode(c), "fmi2ExitInitializationMode")
+
+    def reset(self) -> None:
+        self._ok(self.lib.fmi2Reset(self.c), "fmi2Reset")
+        self.initialise()
+
+    def free(self) -> None:
+        self.lib.fmi2Terminate(self.c)
+        self.lib.fmi2FreeInstance(self.c)
+
+
+def time_calls(inst: Instance, calls: int, reset_every: int) -> dict:
+    """Median [µs] of each call over ``calls`` interleaved rounds (and of the empty timer)."""
+    ns = time.perf_counter_ns
+    set_real, get_real, do_step = inst.lib.fmi2SetReal, inst.lib.fmi2GetReal, inst.lib.fmi2DoStep
+    c, in_vr, in_val, n_in = inst.c, inst.in_vr, inst.in_val, inst.n_in
+    out_vr, out_val, n_out = inst.out_vr, inst.out_val, inst.n_out
+    empty, sets, gets, steps = [], [], [], []
+    failures = 0
+    k = 0
+    for _ in range(calls):
+        if k == reset_every:
+            inst.reset()
+            k = 0
+        t0 = ns()
+        t1 = ns()
+        s = set_real(c, in_vr, n_in, in_val)
+        t2 = ns()
+        g = get_real(c, out_vr, n_out, out_val)
+        t3 = ns()
+        d = do_step(c, k * STEP, STEP, 1)
+        t4 = ns()
+        k += 1
+        failures += (s > 1) + (g > 1) + (d > 1)
+        empty.append(t1 - t0)
+        sets.append(t2 - t1)
+        gets.append(t3 - t2)
+        steps.append(t4 - t3)
+    if failures:
+        raise RuntimeError(f"{inst.name}: {failures} calls failed")
+    med = lambda xs: statistics.median(xs) / 1000.0  # noqa: E731
+    return {"name": inst.name, "inputs": n_in, "outputs": n_out, "set": med(sets), "get": med(gets),
+            "step": med(steps), "timer": med(empty)}
+
+
+FLOOR_SLAVE = '''
+from pythonfmu import Fmi2Causality, Fmi2Slave, Real
+
+
+class TrivialFloor(Fmi2Slave):
+    """One input, one output (the input), a doStep that does nothing: pythonfmu's own cost per call."""
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self.u = 0.0
+        self.register_variable(Real("u", causality=Fmi2Causality.input))
+        self.register_variable(Real("y", causality=Fmi2Causality.output, getter=lambda: self.u))
+
+    def do_step(self, current_time, step_size):
+        return True
+'''
+
+
+def build_floor(folder: Path) -> Path:
+    """The trivial pythonfmu FMU, built with pythonfmu's builder into ``folder``."""
+    source = folder / "trivial_floor.py"
+    source.write_text(FLOOR_SLAVE)
+    subprocess.run([sys.executable, "-m", "pythonfmu", "build", "-f", str(source), "-d", str(folder)],
+                   check=True, capture_output=True)
+    return folder / "TrivialFloor.fmu"
+
+
+def table(rows) -> str:
+    lines = ["| FMU | Real inputs | Real outputs | fmi2SetReal, all inputs [µs] | fmi2GetReal, all outputs [µs] "
+             "| fmi2DoStep, 1 ms [µs] | targets (≤ 2.5 set/get, ≤ 3 step) |",
+             "|---|---|---|---|---|---|---|"]
+    for r in rows:
+        if r["name"] == "TrivialFloor":
+            verdict = "the floor"
+        else:
+            ports = r["set"] <= TARGET_PORTS and r["get"] <= TARGET_PORTS
+            step = r["step"] <= TARGET_STEP or r["name"] in STEP_EXEMPT
+            verdict = "met" if ports and step else "**missed**"
+        lines.append(f"| {r['name']} | {r['inputs']} | {r['outputs']} | {r['set']:.2f} | {r['get']:.2f} | "
+                     f"{r['step']:.2f} | {verdict} |")
+    return "\n".join(lines)
+
+
+def main(argv=None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--calls", type=int, default=20_000)
+    ap.add_argument("--reset", type=int, default=100, help="steps between untimed resets")
+    ap.add_argument("--fmus", default="", help="comma-separated model identifiers (default: every FMU in dist/)")
+    ap.add_argument("--dist", type=Path, default=ROOT / "dist")
+    ap.add_argument("--docs", type=Path, default=DOCS)
+    ap.add_argument("--no-floor", action="store_true", help="skip the trivial pythonfmu FMU")
+    ap.add_argument("--no-page", action="store_true", help="print the table, do not write docs/benchmarks.md")
+    args = ap.parse_args(argv)
+    names = [n for n in args.fmus.split(",") if n]
+    paths = sorted(args.dist.glob("*.fmu")) if not names else [args.dist / f"{n}.fmu" for n in names]
+    rows = []
+    with tempfile.TemporaryDirectory(prefix="fmu-calls-") as tmp:
+        tmp = Path(tmp)
+        if not args.no_floor:
+            (tmp / "floor").mkdir()
+            paths = [build_floor(tmp / "floor")] + paths
+        for i, path in enumerate(paths):
+            inst = Instance(path, tmp / f"{i}-{path.stem}")
+            print(f"{inst.name}: {args.calls} rounds", flush=True)
+            time_calls(inst, min(2000, args.calls), args.reset)  # warm-up: caches, the allocator
+            inst.reset()
+            rows.append(time_calls(inst, args.calls, args.reset))
+            inst.free()
+    timer = statistics.median(r["timer"] for r in rows)
+    body = (f"{measured()}.\n\nMedian of {args.calls} calls of each kind, interleaved (set, get, step), on one "
+            f"instance of each FMU loaded with bare ctypes; reset and initialised again, untimed, every "
+            f"{args.reset} steps. Each time includes the timer's own cost, {timer:.2f} µs (the median of an "
+            f"empty interval). TrivialFloor is a pythonfmu FMU with one input, one output and an empty doStep "
+            f"(pythonfmu's binary, no shim): the floor of any pythonfmu call.\n\n{table(rows)}")
+    if args.no_page:
+        print(body)
+    else:
+        write_page(args.docs, "fmu-calls", body)
+
+
+if __name__ == "__main__":
+    main()

@@ -173,6 +173,7 @@ def test_an_interrupt_inside_the_model_is_an_error_not_a_destroyed_instance(mode
 
     monkeypatch.setattr(slave, "advance", interrupted)
     monkeypatch.setattr(slave, "output_value", interrupted)
+    monkeypatch.setattr(slave, "output_values", interrupted)  # every output at once (the read cache's)
     before = len(slave.log_queue)
     assert slave.do_step(0.0, 1e-3) is False
     outputs = [vr for vr, var in slave.vars.items() if var.causality.name == "output"]
@@ -223,7 +224,8 @@ def test_row_1b_an_integer_output_of_a_model_that_cannot_be_built_is_0_with_an_e
 
 def test_an_integer_too_large_for_fmi2integer_is_clamped_with_an_error(tmp_path, monkeypatch):
     cls, slave = make("RuleBasedABS", tmp_path)
-    monkeypatch.setattr(slave, "output_value", lambda model, name: 2 ** 40 if name == "valve" else -2 ** 40)
+    values = {v.name: 2 ** 40 if v.name == "valve" else -2 ** 40 for v in cls.VARIABLES if v.kind == "output"}
+    monkeypatch.setattr(slave, "output_values", lambda model: values)  # every output at once, as it is read
     before = len(slave.log_queue)
     assert slave.get_integer([vr_of(slave, "valve"), vr_of(slave, "phase")]) == [INT32_MAX, -2 ** 31]
     assert errors(slave, before) == [
@@ -239,7 +241,8 @@ def test_a_non_finite_output_is_an_error_naming_it(model, tmp_path, monkeypatch)
     if not reals:
         pytest.skip(f"{model} has no Real output")
     for bad in (math.nan, math.inf, -math.inf):
-        monkeypatch.setattr(slave, "output_value", lambda model, name: bad)
+        every = {v.name: bad for v in cls.VARIABLES if v.kind in ("output", "local")}
+        monkeypatch.setattr(slave, "output_values", lambda model: every)  # every output at once, as it is read
         before = len(slave.log_queue)
         values = slave.get_real(reals)
         assert [repr(v) for v in values] == [repr(bad)] * len(reals)

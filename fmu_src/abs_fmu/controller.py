@@ -135,7 +135,6 @@ class SampledController(ModelSlave):
                                  f"more than {MAX_SUBSTEPS} samples of {Ts:g} s in one fmi2DoStep")
         self._x, self._d, self.n = finite_state(x, t, h), d, n
         self._time = end
-        self._outputs = None
 
     def save_state(self):
         return {**super().save_state(), "n": self.n, "start": self.start}

@@ -6,7 +6,8 @@ everything the model does comes from that object, the same one the reference eng
 
 * parameters: ``PHYSICS.from_values`` checks them (presets and default preset from the class);
 * at exitInitializationMode the state starts at ``initial`` / ``initial_discrete`` of the inputs;
-* outputs are ``outputs`` of time, state and inputs, computed once per change of any of them;
+* outputs are ``outputs`` of time, state and inputs, computed once per change of any of them
+  (AbsSlave keeps them until an input, parameter or the state changes);
 * doStep is ``step`` over [t, t + h] with the inputs held.
 
 Before exitInitializationMode the outputs use the state the model would start from
@@ -29,37 +30,24 @@ class ModelSlave(AbsSlave):
     PHYSICS: type = None
     PRE_INIT_STATE = "initial"
 
-    #: the adapter's own attributes: an input is an attribute named after its port (AbsSlave), so these
-    #: names stay out of the ports' way (Road's input is called x)
-    _OWN = ("_time", "_x", "_d", "_outputs", "_input_names")
-
     def __init_subclass__(cls, **kwargs):
         super().__init_subclass__(**kwargs)
         physics = cls.__dict__.get("PHYSICS")
         if physics is not None:  # presets live with the physics; the adapter only declares its ports
             cls.PRESETS, cls.DEFAULT_PRESET = physics.PRESETS, physics.DEFAULT_PRESET
-        clash = [v.name for v in cls.VARIABLES if v.name in cls._OWN]
-        if clash:
-            raise TypeError(f"{cls.__name__}: port names {clash} are ModelSlave's own attributes")
 
     def __init__(self, **kwargs):
         self._time = 0.0
         self._x = None  # continuous state
         self._d = None  # discrete state
-        self._outputs = None  # the outputs of the current time, state and inputs, once computed
         super().__init__(**kwargs)
-        self._input_names = tuple(v.name for v in self.VARIABLES if v.kind == "input")
 
     # ------------------------------------------------------------ the model
-    def inputs(self) -> dict:
-        return {name: getattr(self, name) for name in self._input_names}
-
     def build_model(self, values):
         return self.PHYSICS.from_values(values)
 
     def start_experiment(self, start_time):
         self._time = start_time
-        self._outputs = None
 
     def communication_point(self):
         return self._time
@@ -71,7 +59,6 @@ class ModelSlave(AbsSlave):
     def initialize_state(self, model):
         u = self.inputs()
         self._x, self._d = list(model.initial(u)), model.initial_discrete(u)
-        self._outputs = None
 
     def current_state(self, model):
         """(x, d) now: the model's own after initialisation, its start state (or zeros) before."""
@@ -81,25 +68,17 @@ class ModelSlave(AbsSlave):
         x = list(model.initial(u)) if self.PRE_INIT_STATE == "initial" else [0.0] * model.n
         return x, model.initial_discrete(u)
 
+    def output_values(self, model):
+        # once per change of inputs, parameters or state: AbsSlave keeps what this gives until then
+        x, d = self.current_state(model)
+        return model.outputs(self._time, x, self._u, d)
+
     def output_value(self, model, name):
-        if self._outputs is None or self._outputs[0] is not model:
-            x, d = self.current_state(model)
-            self._outputs = (model, model.outputs(self._time, x, self.inputs(), d))
-        return self._outputs[1][name]
+        return self.output_values(model)[name]
 
     def advance(self, model, t, h):
-        self._x = finite_state(list(model.step(t, h, self._x, self.inputs(), self._d)), t, h)
+        self._x = finite_state(list(model.step(t, h, self._x, self._u, self._d)), t, h)
         self._time = t + h
-        self._outputs = None
-
-    # ------------------------------------------------- what invalidates outputs
-    def _set_input(self, var, value) -> None:
-        super()._set_input(var, value)
-        self._outputs = None
-
-    def _set_parameter(self, var, value) -> None:
-        super()._set_parameter(var, value)
-        self._outputs = None
 
     # ------------------------------------------------------------- FMU state
     def save_state(self):
@@ -117,13 +96,15 @@ class ModelSlave(AbsSlave):
             if dataclasses.is_dataclass(template):
                 d = type(template)(**d)
         self._d = d
-        self._outputs = None
 
 
 def finite_state(x: list, t: float, h: float) -> list:
     """``x``, the continuous state a step over [t, t + h] made, if every value is finite; else
     ParameterError, before the adapter keeps it: a refused step leaves the instance as it was (after
     the ranges are closed, a non-finite state is a model bug, never a result to step on)."""
+    total = sum(x)
+    if total - total == 0.0:  # all finite (a NaN or an infinity makes the sum one; an overflow looks below)
+        return x
     for i, value in enumerate(x):
         if not math.isfinite(value):
             raise ParameterError(f"state x[{i}] after the step over [{t:.17g}, {t + h:.17g}]", value,

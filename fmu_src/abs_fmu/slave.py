@@ -51,7 +51,8 @@ from abs_physics.model import MAX_SUBSTEPS
 from abs_physics.presets import apply_preset
 
 from . import __version__
-from .total import FILL, INVALID_STATE, TOTAL, NotRepresentable, an, as_c_value, as_type, describe, make_total
+from .total import (FILL, INT32_MAX, INT32_MIN, INVALID_STATE, TOTAL, NotRepresentable, an, as_c_value, as_type,
+                    describe, make_total, report_safely)
 
 #: one reference to the globals of every execution of a model file (see AbsSlave.__init_subclass__)
 _MODEL_FILE_GLOBALS: list[dict] = []
@@ -145,6 +146,17 @@ class Var:
         return self.depends if self.initial_depends is None else self.initial_depends
 
 
+#: an argument not given: the fast FMI methods take any arguments, so that a wrong number of them reaches
+#: the full way (total) and is logged there, as before
+_MISSING = object()
+
+
+def _given(*args) -> tuple:
+    """The arguments a fast FMI method was called with (the last one its ``*more``), for the full way."""
+    *named, more = args
+    return (*(a for a in named if a is not _MISSING), *more)
+
+
 class AbsSlave(Fmi2Slave):
     """Base of every abs-cosim slave; subclasses set VARIABLES and the four hooks."""
 
@@ -178,14 +190,17 @@ class AbsSlave(Fmi2Slave):
 
     def __init__(self, **kwargs):
         self.log_queue = []  # first: an error below must have a queue to go to
-        self._broken: str | None = None
+        self._broken: str | None = None  # why the instance could not be made (total.py), or None
+        self._cache = None  # the readable values of the current inputs and state (_fill_cache), or None
         super().__init__(**kwargs)
         _drop_duplicate_path(self.resources)
         self._raw: dict[str, Any] = {}
+        self._u: dict[str, Any] = {}  # the inputs, by name: what the model reads (``inputs``)
         self._model = None
         self._initialised = False
         for var in self.VARIABLES:
             self._register(var)
+        self._ports = _ports(type(self), self.vars)
 
     # ----------------------------------------------------------------- hooks
     def build_model(self, values: dict) -> Any:
@@ -201,6 +216,12 @@ class AbsSlave(Fmi2Slave):
     def output_value(self, model, name: str):
         """Value of output ``name`` from the current inputs and state."""
         raise NotImplementedError
+
+    def output_values(self, model) -> dict:
+        """Every output (and local) by name, from the current inputs and state: what a read of the
+        outputs gives until the next change of inputs, parameters or state. A model that computes them
+        together overrides this; by default each is ``output_value``."""
+        return {name: self.output_value(model, name) for name in self._ports.computed}
 
     def save_state(self) -> dict:
         """Internal state as JSON-able data (lists, floats)."""
@@ -226,9 +247,9 @@ class AbsSlave(Fmi2Slave):
                            variability=_variability(var), getter=call("_get_output", var.name),
                            setter=call("_refuse", var.name, "a local variable"), **common)
         elif var.kind == "input":
-            setattr(self, var.name, var.start)
+            self._u[var.name] = float(var.start) if var.type == "Real" else var.start
             fmi_var = kind(var.name, causality=Fmi2Causality.input, variability=_variability(var),
-                           getter=call("__getattribute__", var.name),
+                           getter=call("_get_input", var.name),
                            setter=call("_set_input", var), **common)
         else:
             self._raw[var.name] = var.start
@@ -238,9 +259,18 @@ class AbsSlave(Fmi2Slave):
                            setter=call("_set_parameter", var), **common)
         self.register_variable(fmi_var)
 
+    def inputs(self) -> dict:
+        """The inputs by name, as the model reads them (the instance's own dict: read it, do not keep it)."""
+        return self._u
+
+    def _get_input(self, name: str):
+        return self._u[name]
+
     def _set_input(self, var: Var, value) -> None:
+        self._cache = None
         try:
-            setattr(self, var.name, var.check(value))
+            value = var.check(value)
+            self._u[var.name] = float(value) if var.type == "Real" else value
         except ParameterError as err:
             self._error(str(err))
 
@@ -260,6 +290,7 @@ class AbsSlave(Fmi2Slave):
             return
         self._raw[var.name] = value
         self._model = None
+        self._cache = None
 
     def _get_parameter(self, name: str):
         return self.effective_parameters()[name]
@@ -284,20 +315,140 @@ class AbsSlave(Fmi2Slave):
     # --------------------------------------------------------- FMI functions
     # Every method here that pythonfmu calls is total (``TOTAL``): an exception is logged as the call's
     # error and the call returns its fallback.
-    def get_real(self, vrs):
-        return self._get_values("Real", vrs)
+    #
+    # fmi2GetReal/Integer/Boolean, fmi2SetReal and fmi2DoStep first try the way every valid call from the
+    # binary goes. The shim has already refused unknown references, references of another type and
+    # outputs that are set (variables.c, fmi2_shim.c check_references), so a valid call costs a dict
+    # look-up per reference. Anything else (a value out of range, a non-finite output, a model that
+    # cannot be built, a refused step time, a call from Python with hostile arguments) falls out of the
+    # fast path, and the call is made again the full way (``_full``: total, ``TOTAL``), which checks
+    # every argument and logs each refusal. These five are total by construction: the fast path
+    # catches everything, without the wrapper's cost on every call.
+    def get_real(self, vrs=_MISSING, *more):
+        try:
+            if self._broken is None and not more:
+                real = (self._cache or self._fill_cache())[0]
+                return [real[vr] for vr in vrs]
+        except BaseException:  # the full way logs it, value by value
+            pass
+        return self._full_get_real(*_given(vrs, more))
 
-    def get_integer(self, vrs):
-        return self._get_values("Integer", vrs)
+    def get_integer(self, vrs=_MISSING, *more):
+        try:
+            if self._broken is None and not more:
+                integer = (self._cache or self._fill_cache())[1]
+                return [integer[vr] for vr in vrs]
+        except BaseException:
+            pass
+        return self._full_get_integer(*_given(vrs, more))
 
-    def get_boolean(self, vrs):
-        return self._get_values("Boolean", vrs)
+    def get_boolean(self, vrs=_MISSING, *more):
+        try:
+            if self._broken is None and not more:
+                boolean = (self._cache or self._fill_cache())[2]
+                return [boolean[vr] for vr in vrs]
+        except BaseException:
+            pass
+        return self._full_get_boolean(*_given(vrs, more))
 
     def get_string(self, vrs):
         return self._get_values("String", vrs)
 
-    def set_real(self, vrs, values):
+    def _fill_cache(self) -> tuple[dict, dict, dict]:
+        """{vr: value} of the Real, Integer and Boolean outputs, locals and inputs, computed once per change
+        (every setter, doStep, fmi2SetFMUstate, setupExperiment and exitInitializationMode empties the
+        cache). A value the C type cannot hold (a non-finite Real, an Integer beyond 32 bits) is left
+        out: reading it takes the full way, which logs it; an exception leaves the cache empty."""
+        ports, u = self._ports, self._u
+        values = self.output_values(self._built_model())
+        real = {}
+        for vr, name in ports.real_out:
+            x = float(values[name])
+            if x - x == 0.0:  # finite (inf - inf and NaN - NaN are NaN)
+                real[vr] = x
+        for vr, name in ports.real_in:  # floats already (_register, the setters, _apply_state)
+            real[vr] = u[name]
+        integer = boolean = _NONE
+        if ports.other:  # the few models with Integer or Boolean ports
+            integer = {}
+            for vr, name in ports.int_out:
+                n = int(values[name])
+                if INT32_MIN <= n <= INT32_MAX:
+                    integer[vr] = n
+            for vr, name in ports.int_in:
+                integer[vr] = u[name]
+            boolean = {vr: bool(values[name]) for vr, name in ports.bool_out}
+            for vr, name in ports.bool_in:
+                boolean[vr] = u[name]
+        self._cache = cache = (real, integer, boolean)
+        return cache
+
+    def set_real(self, vrs=_MISSING, values=_MISSING, *more):
+        # Real inputs only, each a float inside its range (``_Ports.real_in_range``: open bounds made closed
+        # ones by one ulp, so one chained comparison is exact and NaN fails it); anything else, or a
+        # parameter, is set again the full way (setting an input twice to one value changes nothing)
+        try:
+            self._cache = None
+            if self._broken is None and not more and len(vrs) == len(values):
+                ranges, u = self._ports.real_in_range, self._u
+                for vr, x in zip(vrs, values):
+                    name, lo, hi = ranges[vr]
+                    if type(x) is not float or not lo <= x <= hi:
+                        raise _Slow
+                    u[name] = x
+                return None
+        except BaseException:
+            pass
+        return self._full_set_real(*_given(vrs, values, more))
+
+    def do_step(self, current_time: float = _MISSING, step_size: float = _MISSING, *more) -> bool:
+        fast = False
+        try:
+            self._cache = None
+            t, h, model = current_time, step_size, self._model
+            if self._broken is None and not more and model is not None and self._initialised:
+                # _full_do_step's checks, as comparisons that NaN and non-numbers fail
+                expected = self.communication_point()
+                if (0.0 <= t < _INF and 0.0 < h < _INF and t + h < _INF
+                        and (expected is None
+                             or abs(t - expected) <= STEP_TIME_TOLERANCE * max(1.0, abs(t), abs(expected)))):
+                    fast = True
+                    if not self.work(model, t, h)[0] <= MAX_SUBSTEPS:
+                        self._check_work(model, t, h)  # raises, naming the step size allowed
+                    self.advance(model, t, h)
+                    return True
+        except BaseException as err:
+            if fast:  # the step itself failed: its error, as the full way reports it
+                report_safely(self, "fmi2DoStep", err)
+                return False
+        return self._full_do_step(*_given(current_time, step_size, more))
+
+    for _fast in (get_real, get_integer, get_boolean, set_real, do_step):
+        _fast.__total__ = True  # make_total leaves them as they are
+    del _fast
+
+    # the full ways (total: made so by make_total below)
+    def _full_get_real(self, vrs):
+        return self._get_values("Real", vrs)
+
+    def _full_get_integer(self, vrs):
+        return self._get_values("Integer", vrs)
+
+    def _full_get_boolean(self, vrs):
+        return self._get_values("Boolean", vrs)
+
+    def _full_set_real(self, vrs, values):
         self._set_values("Real", vrs, values)
+
+    def _full_do_step(self, current_time: float, step_size: float) -> bool:
+        self._check_step(current_time, step_size)
+        model = self._built_model()
+        if not self._initialised:
+            raise ParameterError("state", "not initialised", "exitInitializationMode to succeed first")
+        self._check_time(current_time)
+        self._check_work(model, current_time, step_size)
+        self.advance(model, current_time, step_size)
+        return True
 
     def set_integer(self, vrs, values):
         self._set_values("Integer", vrs, values)
@@ -361,6 +512,7 @@ class AbsSlave(Fmi2Slave):
         return self.log_queue
 
     def exit_initialization_mode(self):
+        self._cache = None
         self.initialize_state(self._built_model())
         self._initialised = True
 
@@ -375,6 +527,7 @@ class AbsSlave(Fmi2Slave):
         except ParameterError as err:
             self._error(f"fmi2SetupExperiment refused: {err}")
             return
+        self._cache = None
         self.start_experiment(start)
 
     def start_experiment(self, start_time: float) -> None:
@@ -387,16 +540,6 @@ class AbsSlave(Fmi2Slave):
     def work(self, model, t: float, h: float) -> tuple[float, float]:
         """Hook: (internal iterations ``advance(model, t, h)`` takes, the time each covers [s])."""
         return 1.0, h
-
-    def do_step(self, current_time: float, step_size: float) -> bool:
-        self._check_step(current_time, step_size)
-        model = self._built_model()
-        if not self._initialised:
-            raise ParameterError("state", "not initialised", "exitInitializationMode to succeed first")
-        self._check_time(current_time)
-        self._check_work(model, current_time, step_size)
-        self.advance(model, current_time, step_size)
-        return True
 
     def _check_step(self, t: float, h: float) -> None:
         """A communication point and step size a step can take: finite, t >= 0, h > 0, t + h finite
@@ -415,13 +558,13 @@ class AbsSlave(Fmi2Slave):
 
     def _check_work(self, model, t: float, h: float) -> None:
         count, each = self.work(model, t, h)
-        if not count <= MAX_SUBSTEPS:
+        if not count <= MAX_SUBSTEPS:  # the message is made only here, when the step is refused
             raise ParameterError("communicationStepSize", h, f"(0, {MAX_SUBSTEPS * each:g}] s here",
                                  f"it needs {count:.3g} internal steps of {each:g} s: at most "
                                  f"{MAX_SUBSTEPS} per fmi2DoStep")
 
     def _get_fmu_state(self) -> dict:
-        inputs = {v.name: getattr(self, v.name) for v in self.VARIABLES if v.kind == "input"}
+        inputs = {v.name: self._u[v.name] for v in self.VARIABLES if v.kind == "input"}
         return copy.deepcopy({"raw": self._raw, "inputs": inputs,
                               "initialised": self._initialised, "internal": self.save_state()})
 
@@ -458,9 +601,10 @@ class AbsSlave(Fmi2Slave):
         return state
 
     def _apply_state(self, state: dict) -> None:
+        self._cache = None
         self._raw = dict(state["raw"])
-        for name, value in state["inputs"].items():
-            setattr(self, name, value)
+        reals = {name for _, name in self._ports.real_in}  # kept as floats, as the fast paths read them
+        self._u.update({name: float(value) if name in reals else value for name, value in state["inputs"].items()})
         self._initialised = state["initialised"]
         self._model = None
         self.load_state(state["internal"])
@@ -509,7 +653,60 @@ class AbsSlave(Fmi2Slave):
 
 
 _ERROR_CATEGORY = sys.intern("logStatusError")
+_INF = math.inf
 make_total(AbsSlave)
+
+
+class _Slow(Exception):
+    """Inside a fast path: this call takes the full way (never leaves the method)."""
+
+
+@dataclass(frozen=True)
+class _Ports:
+    """A slave class's variables by what the fast paths do with them: (vr, name) pairs by type, and
+    vr -> (name, lo, hi) for each Real input with its range as closed bounds. Plain data: an instance
+    holds it without a reference to itself."""
+
+    computed: tuple[str, ...]  # outputs and locals, by name
+    real_out: tuple[tuple[int, str], ...]
+    int_out: tuple[tuple[int, str], ...]
+    bool_out: tuple[tuple[int, str], ...]
+    real_in: tuple[tuple[int, str], ...]
+    int_in: tuple[tuple[int, str], ...]
+    bool_in: tuple[tuple[int, str], ...]
+    real_in_range: dict
+    other: bool  # any Integer or Boolean output, local or input
+
+
+#: the values of a type a model has none of (never written to)
+_NONE: dict = {}
+
+
+_PORTS: dict[type, _Ports] = {}
+
+
+def _ports(cls, fmi_vars) -> _Ports:
+    """The class's _Ports, made at its first instance from the value references pythonfmu gave."""
+    ports = _PORTS.get(cls)
+    if ports is not None:
+        return ports
+    declared = {v.name: v for v in cls.VARIABLES}
+    pairs = [(vr, declared[fv.name]) for vr, fv in fmi_vars.items()]
+    computed = [(vr, v) for vr, v in pairs if v.kind in ("output", "local")]
+    inputs = [(vr, v) for vr, v in pairs if v.kind == "input"]
+    of = lambda group, type_name: tuple((vr, v.name) for vr, v in group if v.type == type_name)  # noqa: E731
+    ranges = {}
+    for vr, v in inputs:
+        if v.type == "Real" and v.choices is None:
+            # x > lo is x >= the next float above lo: exact for every float, one comparison
+            lo = math.nextafter(v.lo, _INF) if v.lo_open else v.lo
+            hi = math.nextafter(v.hi, -_INF) if v.hi_open else v.hi
+            ranges[vr] = (v.name, float(lo), float(hi))
+    ports = _Ports(tuple(v.name for _, v in computed), of(computed, "Real"), of(computed, "Integer"),
+                   of(computed, "Boolean"), of(inputs, "Real"), of(inputs, "Integer"), of(inputs, "Boolean"),
+                   ranges, any(v.type in ("Integer", "Boolean") for _, v in computed + inputs))
+    _PORTS[cls] = ports
+    return ports
 
 
 def _weakly(slave):

@@ -70,6 +70,12 @@ TOTAL = {
     "_get_fmu_state": ("fmi2GetFMUstate", _invalid_state),
     "_set_fmu_state": ("fmi2SetFMUstate", _nothing),
     "_get_log_queue": ("the log queue", _own_log_queue),
+    # the full ways of the methods above that have a fast path (slave.py): what they fall back on
+    "_full_get_real": ("fmi2GetReal", _filled(FILL["Real"])),
+    "_full_get_integer": ("fmi2GetInteger", _filled(FILL["Integer"])),
+    "_full_get_boolean": ("fmi2GetBoolean", _filled(FILL["Boolean"])),
+    "_full_set_real": ("fmi2SetReal", _nothing),
+    "_full_do_step": ("fmi2DoStep", _step_failed),
 }
 
 
@@ -86,14 +92,14 @@ def _total(name: str, method):
                 return fallback(self, *args, **kwargs)
             return method(self, *args, **kwargs)
         except BaseException as err:
-            _report_safely(self, function, err, broken=name == "__init__")
+            report_safely(self, function, err, broken=name == "__init__")
             return fallback(self, *args, **kwargs)
 
     total.__total__ = True
     return total
 
 
-def _report_safely(slave, function: str, err: BaseException, broken: bool = False) -> None:
+def report_safely(slave, function: str, err: BaseException, broken: bool = False) -> None:
     """Log ``err`` as ``function``'s error; if the instance could not be made (``broken``), every later
     call is refused with the reason instead of running on a half-made instance."""
     try:

@@ -19,13 +19,19 @@ The floor: a pythonfmu slave with one Real input, one Real output (the input) an
 True, built in a temporary folder with pythonfmu's own builder and binary (no shim): what any pythonfmu
 FMU costs per call before its model does anything.
 
+Each FMU is measured in a process of its own (``--child``). With ``--compare DIR`` the same FMUs built from
+other sources (``DIR/<model>.fmu``, e.g. an earlier commit) are measured too, each right after its
+counterpart, in the "before" columns: on a shared machine only numbers of one run compare.
+
     python benchmarks/fmu_calls.py [--calls N] [--fmus QuarterCar,PIController] [--no-floor]
+                                   [--compare DIR --compare-label "commit d5846ea"]
 """
 
 from __future__ import annotations
 
 import argparse
 import ctypes
+import json
 import statistics
 import subprocess
 import sys
@@ -159,8 +165,43 @@ def time_calls(inst: Instance, calls: int, reset_every: int) -> dict:
     if failures:
         raise RuntimeError(f"{inst.name}: {failures} calls failed")
     med = lambda xs: statistics.median(xs) / 1000.0  # noqa: E731
-    return {"name": inst.name, "inputs": n_in, "outputs": n_out, "set": med(sets), "get": med(gets),
+    return {"name": inst.name, "inputs": n_in, "outputs_n": n_out, "set": med(sets), "get": med(gets),
             "step": med(steps), "timer": med(empty)}
+
+
+def model_costs(name: str, calls: int, reset_every: int) -> dict:
+    """Median [µs] of what the model's own code takes inside a get and a step, in this process: the
+    adapter's ``output_values`` (the physics' outputs, and a controller's pending sample) and ``advance``
+    (the physics' step, a controller's samples, the state kept), called directly on the slave class.
+    What a call costs beyond these is the glue's: ctypes, pythonfmu, the shim and abs_fmu."""
+    from abs_cosim.build.builder import FMU_SRC, load_slave_class
+
+    if str(FMU_SRC) not in sys.path:
+        sys.path.insert(0, str(FMU_SRC))
+    slave = load_slave_class(name)(instance_name="costs")
+
+    def initialise():
+        slave.setup_experiment(0.0, None, None)
+        slave.enter_initialization_mode()
+        slave.exit_initialization_mode()
+
+    initialise()
+    model = slave._built_model()
+    ns = time.perf_counter_ns
+    outputs, steps, k = [], [], 0
+    for _ in range(calls):
+        if k == reset_every:
+            initialise()
+            k = 0
+        t0 = ns()
+        slave.output_values(model)
+        t1 = ns()
+        slave.advance(model, k * STEP, STEP)
+        t2 = ns()
+        k += 1
+        outputs.append(t1 - t0)
+        steps.append(t2 - t1)
+    return {"outputs": statistics.median(outputs) / 1000.0, "advance": statistics.median(steps) / 1000.0}
 
 
 FLOOR_SLAVE = '''
@@ -191,9 +232,14 @@ def build_floor(folder: Path) -> Path:
 
 
 def table(rows) -> str:
-    lines = ["| FMU | Real inputs | Real outputs | fmi2SetReal, all inputs [µs] | fmi2GetReal, all outputs [µs] "
-             "| fmi2DoStep, 1 ms [µs] | targets (≤ 2.5 set/get, ≤ 3 step) |",
-             "|---|---|---|---|---|---|---|"]
+    before = any("before" in r for r in rows)
+    head = ["FMU", "Real inputs", "Real outputs", "fmi2SetReal, all inputs [µs]", "fmi2GetReal, all outputs [µs]",
+            "fmi2DoStep, 1 ms [µs]", "of these: model outputs [µs]", "model advance [µs]",
+            "glue: get − outputs [µs]", "glue: step − advance [µs]"]
+    if before:
+        head += ["before: set [µs]", "before: get [µs]", "before: step [µs]"]
+    head.append("targets (≤ 2.5 set/get, ≤ 3 step)")
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in rows:
         if r["name"] == "TrivialFloor":
             verdict = "the floor"
@@ -201,9 +247,42 @@ def table(rows) -> str:
             ports = r["set"] <= TARGET_PORTS and r["get"] <= TARGET_PORTS
             step = r["step"] <= TARGET_STEP or r["name"] in STEP_EXEMPT
             verdict = "met" if ports and step else "**missed**"
-        lines.append(f"| {r['name']} | {r['inputs']} | {r['outputs']} | {r['set']:.2f} | {r['get']:.2f} | "
-                     f"{r['step']:.2f} | {verdict} |")
+        cells = [r["name"], str(r["inputs"]), str(r["outputs_n"]), f"{r['set']:.2f}", f"{r['get']:.2f}",
+                 f"{r['step']:.2f}"]
+        if "outputs" in r:
+            cells += [f"{r['outputs']:.2f}", f"{r['advance']:.2f}", f"{r['get'] - r['outputs']:.2f}",
+                      f"{r['step'] - r['advance']:.2f}"]
+        else:
+            cells += ["–"] * 4
+        if before:
+            b = r.get("before")
+            cells += [f"{b['set']:.2f}", f"{b['get']:.2f}", f"{b['step']:.2f}"] if b else ["–"] * 3
+        cells.append(verdict)
+        lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines)
+
+
+def measure(path: Path, calls: int, reset_every: int, costs: bool) -> dict:
+    """One FMU's row, in this process."""
+    with tempfile.TemporaryDirectory(prefix="fmu-calls-") as tmp:
+        inst = Instance(path, Path(tmp))
+        time_calls(inst, min(2000, calls), reset_every)  # warm-up: caches, the allocator
+        inst.reset()
+        row = time_calls(inst, calls, reset_every)
+        inst.free()
+    if costs and row["name"] != "TrivialFloor":
+        row.update(model_costs(row["name"], calls, reset_every))
+    return row
+
+
+def measure_in_child(path: Path, calls: int, reset_every: int, costs: bool) -> dict:
+    """One FMU's row, measured in a process of its own: the FMUs' Python packages (abs_fmu, abs_physics)
+    are imported once per interpreter, so an FMU built from other sources needs an interpreter of its own."""
+    command = [sys.executable, __file__, "--child", str(path), "--calls", str(calls), "--reset", str(reset_every)]
+    if costs:
+        command.append("--costs")
+    done = subprocess.run(command, check=True, capture_output=True, text=True)
+    return json.loads(done.stdout.strip().splitlines()[-1])
 
 
 def main(argv=None) -> None:
@@ -212,31 +291,43 @@ def main(argv=None) -> None:
     ap.add_argument("--reset", type=int, default=100, help="steps between untimed resets")
     ap.add_argument("--fmus", default="", help="comma-separated model identifiers (default: every FMU in dist/)")
     ap.add_argument("--dist", type=Path, default=ROOT / "dist")
+    ap.add_argument("--compare", type=Path, default=None,
+                    help="a folder of the same FMUs built from other sources: measured side by side ('before')")
+    ap.add_argument("--compare-label", default="other sources", help="what --compare's FMUs were built from")
     ap.add_argument("--docs", type=Path, default=DOCS)
     ap.add_argument("--no-floor", action="store_true", help="skip the trivial pythonfmu FMU")
     ap.add_argument("--no-page", action="store_true", help="print the table, do not write docs/benchmarks.md")
+    ap.add_argument("--child", type=Path, default=None, help=argparse.SUPPRESS)
+    ap.add_argument("--costs", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
+    if args.child is not None:
+        print(json.dumps(measure(args.child, args.calls, args.reset, args.costs)))
+        return
     names = [n for n in args.fmus.split(",") if n]
     paths = sorted(args.dist.glob("*.fmu")) if not names else [args.dist / f"{n}.fmu" for n in names]
     rows = []
-    with tempfile.TemporaryDirectory(prefix="fmu-calls-") as tmp:
-        tmp = Path(tmp)
+    with tempfile.TemporaryDirectory(prefix="fmu-calls-floor-") as tmp:
         if not args.no_floor:
-            (tmp / "floor").mkdir()
-            paths = [build_floor(tmp / "floor")] + paths
-        for i, path in enumerate(paths):
-            inst = Instance(path, tmp / f"{i}-{path.stem}")
-            print(f"{inst.name}: {args.calls} rounds", flush=True)
-            time_calls(inst, min(2000, args.calls), args.reset)  # warm-up: caches, the allocator
-            inst.reset()
-            rows.append(time_calls(inst, args.calls, args.reset))
-            inst.free()
+            paths = [build_floor(Path(tmp))] + paths
+        for path in paths:
+            print(f"{path.stem}: {args.calls} rounds", flush=True)
+            row = measure_in_child(path, args.calls, args.reset, costs=True)
+            if args.compare is not None and (args.compare / path.name).is_file():
+                print(f"{path.stem} (before): {args.calls} rounds", flush=True)
+                row["before"] = measure_in_child(args.compare / path.name, args.calls, args.reset, costs=False)
+            rows.append(row)
     timer = statistics.median(r["timer"] for r in rows)
+    compared = (f" The \"before\" columns are the same FMUs built from {args.compare_label}, measured in the "
+                f"same run, each right after its counterpart." if args.compare is not None else "")
     body = (f"{measured()}.\n\nMedian of {args.calls} calls of each kind, interleaved (set, get, step), on one "
-            f"instance of each FMU loaded with bare ctypes; reset and initialised again, untimed, every "
-            f"{args.reset} steps. Each time includes the timer's own cost, {timer:.2f} µs (the median of an "
-            f"empty interval). TrivialFloor is a pythonfmu FMU with one input, one output and an empty doStep "
-            f"(pythonfmu's binary, no shim): the floor of any pythonfmu call.\n\n{table(rows)}")
+            f"instance of each FMU loaded with bare ctypes, each FMU in a process of its own; reset and "
+            f"initialised again, untimed, every {args.reset} steps. Each time includes the timer's own cost, "
+            f"{timer:.2f} µs (the median of an empty interval). TrivialFloor is a pythonfmu FMU with one input, "
+            f"one output and an empty doStep (pythonfmu's binary, no shim): the floor of any pythonfmu call. "
+            f"\"Model outputs\" and \"model advance\" are the medians of the adapter's `output_values` and "
+            f"`advance` called directly in the same process, as many times and reset the same way: the model's "
+            f"own cost (physics, a controller's samples) inside a get and a step; the rest of a call is the "
+            f"glue's (ctypes, pythonfmu, the shim, abs_fmu).{compared}\n\n{table(rows)}")
     if args.no_page:
         print(body)
     else:

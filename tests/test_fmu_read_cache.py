@@ -175,3 +175,29 @@ def test_a_setter_that_fails_in_the_binary_keeps_the_cache_right(fmus, instance)
     with pytest.raises(FmuError):
         inst.set(theta=-1.0)
     assert _read(inst) == before
+
+
+@pytest.mark.parametrize("model", ALL_MODELS)
+def test_var_check_accepts_and_refuses_what_require_range_does(model):
+    """Var.check compares against closed bounds and formats a message only when it refuses: the verdict
+    and the value are require_range's at every bound, one float beyond it, and for ints."""
+    from abs_physics.errors import ParameterError, require_range
+
+    for var in load_slave_class(model).VARIABLES:
+        if var.kind not in ("input", "parameter") or var.type not in ("Real", "Integer") or var.choices:
+            continue
+        lo, hi = float(var.lo), float(var.hi)
+        probes = [lo, hi, math.nextafter(lo, -math.inf), math.nextafter(lo, math.inf),
+                  math.nextafter(hi, -math.inf), math.nextafter(hi, math.inf), (lo + hi) / 2, math.nan,
+                  math.inf, -math.inf, int(lo), int(hi), int(lo) - 1, int(hi) + 1]
+        for x in probes:
+            try:
+                expected = require_range(var.name, x, var.lo, var.hi, lo_open=var.lo_open, hi_open=var.hi_open)
+                expected = int(expected) if var.type == "Integer" else expected
+            except ParameterError as err:
+                expected = str(err)
+            try:
+                got = var.check(x)
+            except ParameterError as err:
+                got = str(err)
+            assert repr(got) == repr(expected) and type(got) is type(expected), (var.name, x, got, expected)

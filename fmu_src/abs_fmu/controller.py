@@ -85,6 +85,9 @@ class SampledController(ModelSlave):
     def __init__(self, **kwargs):
         self.start = 0.0
         self.n = 0  # index of the next sample not yet committed
+        # the sample a read of the outputs took at a sample instant, with what it was taken from, so that
+        # the doStep that commits it does not take it again: (key, d after the sample) or None
+        self._pending = None
         super().__init__(**kwargs)
 
     def start_experiment(self, start_time):
@@ -103,25 +106,47 @@ class SampledController(ModelSlave):
 
     def current_state(self, model):
         x, d = super().current_state(model)
-        if self._due(model, self._time):  # the sample of this instant, not committed yet
-            d = model.sample(self._next_sample(model), x, self.inputs(), d)
+        Ts = model.sample_period
+        next_sample = self.start + self.n * Ts
+        if next_sample <= self._time + 1e-9 * Ts:  # _due: the sample of this instant, not committed yet
+            u = self._u
+            before = d
+            d = model.sample(next_sample, x, u, d)
+            if self._initialised:
+                self._pending = (self._sample_key(model, self.n, x, before, u), d)
         return x, d
+
+    def _sample_key(self, model, n, x, d, u) -> tuple:
+        """What sample n is a function of: the model, the sample time (start, n), the state (the very
+        objects: the adapter replaces them, never changes them in place) and the inputs' values."""
+        return (model, self.start, n, x, d, tuple(u.values()))
+
+    def _sample(self, model, t, n, x, u, d):
+        """Sample n at time t: the one a read of the outputs already took if it was taken from the same."""
+        pending = self._pending
+        if pending is not None:
+            key, after = pending
+            now = self._sample_key(model, n, x, d, u)
+            if (key[0] is now[0] and key[1] == now[1] and key[2] == now[2] and key[3] is now[3]
+                    and key[4] is now[4] and key[5] == now[5]):
+                return after
+        return model.sample(t, x, u, d)
 
     def work(self, model, t, h):
         """The samples that fall in [t, t + h] (and the continuous steps between them)."""
         Ts = model.sample_period
-        samples = max(0.0, math.floor((t + h - self._next_sample(model)) / Ts) + 1.0)
+        samples = max(0.0, math.floor((t + h - (self.start + self.n * Ts)) / Ts) + 1.0)  # _next_sample
         return samples + model.substeps(h), Ts
 
     def advance(self, model, t, h):
         # on locals, committed at the end: a step refused half-way changes nothing
-        end, time, u = t + h, t, self.inputs()
+        end, time, u = t + h, t, self._u
         x, d, n = self._x, self._d, self.n
         Ts = model.sample_period
         for _ in range(2 * MAX_SUBSTEPS + 2):  # a guard behind work(): never loop without end
             next_sample = self.start + n * Ts
             if next_sample <= time + 1e-9 * Ts:  # _due
-                d = model.sample(next_sample, x, u, d)
+                d = self._sample(model, next_sample, n, x, u, d) if n == self.n else model.sample(next_sample, x, u, d)
                 n += 1
                 continue
             segment_end = min(end, next_sample)
@@ -135,6 +160,7 @@ class SampledController(ModelSlave):
                                  f"more than {MAX_SUBSTEPS} samples of {Ts:g} s in one fmi2DoStep")
         self._x, self._d, self.n = finite_state(x, t, h), d, n
         self._time = end
+        self._pending = None
 
     def save_state(self):
         return {**super().save_state(), "n": self.n, "start": self.start}

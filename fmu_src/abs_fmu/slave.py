@@ -10,7 +10,11 @@ needs), ``initialize_state``, ``advance`` (one communication step) and
   physical range (``Var.lo``/``hi``, also modelDescription.xml's min/max), so a
   refused value makes the set call fail and the old value stays; outputs are
   computed when read, from the current inputs and state, so the direct feedthrough
-  declared in ModelStructure is real; a Real output that is not finite is an error;
+  declared in ModelStructure is real -- all of them at the first read after a change,
+  kept until the next change (``_fill_cache``); a Real output that is not finite is an error;
+* a valid call costs what the fast paths of fmi2GetReal/Integer/Boolean, fmi2SetReal and
+  fmi2DoStep take (a look-up per reference, one comparison per range); anything else takes
+  the full way, which checks every argument and logs each refusal (``_full_*``);
 * parameters are "fixed": settable until exitInitializationMode. A ``preset``
   string parameter (where a model has presets) selects a named set; parameters
   left at their default start value take the preset's value, parameters the
@@ -113,17 +117,26 @@ class Var:
                                  f"not the adapter's")
             for field, value in vars(bound).items():  # frozen: as the constructor would have set it
                 object.__setattr__(self, field, value)
+        closed = None
         if self.kind in ("input", "parameter") and self.type in ("Real", "Integer") and self.choices is None:
             if not (_finite(self.lo) and _finite(self.hi) and self.lo <= self.hi):
                 raise ValueError(f"{self.kind} {self.name} must declare a finite range lo <= hi "
                                  f"(or choices), not {self.lo!r} .. {self.hi!r}")
+            closed = closed_range(self.lo, self.hi, self.lo_open, self.hi_open)
+        object.__setattr__(self, "closed", closed)  # not a field: derived, for check's one comparison
 
     def check(self, value):
         """``value`` if this input or parameter may take it, else ParameterError naming the range. The
-        comparisons are written so that NaN fails them (require_range refuses non-finite values)."""
+        comparisons are written so that NaN fails them (require_range refuses non-finite values), and
+        the message is made only for a value that is refused."""
         if self.type in ("Real", "Integer") and self.choices is None:
-            value = require_range(self.name, value, self.lo, self.hi, lo_open=self.lo_open,
-                                  hi_open=self.hi_open)
+            x = float(value) if type(value) in (float, int) else math.nan
+            lo, hi = self.closed
+            if lo <= x <= hi:
+                value = x
+            else:
+                value = require_range(self.name, value, self.lo, self.hi, lo_open=self.lo_open,
+                                      hi_open=self.hi_open)
         if self.type == "Integer":
             value = int(value)
         if self.choices is not None:
@@ -323,7 +336,8 @@ class AbsSlave(Fmi2Slave):
     # cannot be built, a refused step time, a call from Python with hostile arguments) falls out of the
     # fast path, and the call is made again the full way (``_full``: total, ``TOTAL``), which checks
     # every argument and logs each refusal. These five are total by construction: the fast path
-    # catches everything, without the wrapper's cost on every call.
+    # catches everything, without the wrapper's cost on every call. (A Python caller's reference True or
+    # 2.0 reads as 1 or 2 here, as a dict key equal to it: pythonfmu passes ints.)
     def get_real(self, vrs=_MISSING, *more):
         try:
             if self._broken is None and not more:
@@ -377,7 +391,9 @@ class AbsSlave(Fmi2Slave):
                     integer[vr] = n
             for vr, name in ports.int_in:
                 integer[vr] = u[name]
-            boolean = {vr: bool(values[name]) for vr, name in ports.bool_out}
+            boolean = {}
+            for vr, name in ports.bool_out:
+                boolean[vr] = bool(values[name])
             for vr, name in ports.bool_in:
                 boolean[vr] = u[name]
         self._cache = cache = (real, integer, boolean)
@@ -682,12 +698,10 @@ class _Ports:
 _NONE: dict = {}
 
 
-_PORTS: dict[type, _Ports] = {}
-
-
 def _ports(cls, fmi_vars) -> _Ports:
-    """The class's _Ports, made at its first instance from the value references pythonfmu gave."""
-    ports = _PORTS.get(cls)
+    """The class's _Ports, made at its first instance from the value references pythonfmu gave, and kept
+    on the class itself (a registry would keep every class pythonfmu makes alive)."""
+    ports = cls.__dict__.get("_ports_of_class")
     if ports is not None:
         return ports
     declared = {v.name: v for v in cls.VARIABLES}
@@ -695,17 +709,11 @@ def _ports(cls, fmi_vars) -> _Ports:
     computed = [(vr, v) for vr, v in pairs if v.kind in ("output", "local")]
     inputs = [(vr, v) for vr, v in pairs if v.kind == "input"]
     of = lambda group, type_name: tuple((vr, v.name) for vr, v in group if v.type == type_name)  # noqa: E731
-    ranges = {}
-    for vr, v in inputs:
-        if v.type == "Real" and v.choices is None:
-            # x > lo is x >= the next float above lo: exact for every float, one comparison
-            lo = math.nextafter(v.lo, _INF) if v.lo_open else v.lo
-            hi = math.nextafter(v.hi, -_INF) if v.hi_open else v.hi
-            ranges[vr] = (v.name, float(lo), float(hi))
+    ranges = {vr: (v.name, *v.closed) for vr, v in inputs if v.type == "Real" and v.choices is None}
     ports = _Ports(tuple(v.name for _, v in computed), of(computed, "Real"), of(computed, "Integer"),
                    of(computed, "Boolean"), of(inputs, "Real"), of(inputs, "Integer"), of(inputs, "Boolean"),
                    ranges, any(v.type in ("Integer", "Boolean") for _, v in computed + inputs))
-    _PORTS[cls] = ports
+    cls._ports_of_class = ports
     return ports
 
 
@@ -726,6 +734,13 @@ def _drop_duplicate_path(resources) -> None:
     (PySlaveInstance.cpp ctor): keep one entry, so that sys.path does not grow with every instance."""
     if isinstance(resources, str) and sys.path.count(resources) > 1:
         sys.path.remove(resources)  # the first: the one just inserted at 0
+
+
+def closed_range(lo: float, hi: float, lo_open: bool, hi_open: bool) -> tuple[float, float]:
+    """The range as closed float bounds: x > lo is x >= the next float above lo, exactly, for every float
+    (an int is compared as its float, as require_range does), so one chained comparison checks it."""
+    lo, hi = float(lo), float(hi)
+    return (math.nextafter(lo, math.inf) if lo_open else lo, math.nextafter(hi, -math.inf) if hi_open else hi)
 
 
 def _finite(x) -> bool:

@@ -21,7 +21,8 @@ FMU costs per call before its model does anything.
 
 Each FMU is measured in a process of its own (``--child``). With ``--compare DIR`` the same FMUs built from
 other sources (``DIR/<model>.fmu``, e.g. an earlier commit) are measured too, each right after its
-counterpart, in the "before" columns: on a shared machine only numbers of one run compare.
+counterpart, in the "before" columns: on a shared machine only numbers of one run compare. Each FMU
+(and its counterpart) runs ``--repeat`` times, alternately, and the table keeps the smallest of each median.
 
     python benchmarks/fmu_calls.py [--calls N] [--fmus QuarterCar,PIController] [--no-floor]
                                    [--compare DIR --compare-label "commit d5846ea"]
@@ -32,6 +33,7 @@ from __future__ import annotations
 import argparse
 import ctypes
 import json
+import os
 import statistics
 import subprocess
 import sys
@@ -238,6 +240,9 @@ def table(rows) -> str:
             "glue: get − outputs [µs]", "glue: step − advance [µs]"]
     if before:
         head += ["before: set [µs]", "before: get [µs]", "before: step [µs]"]
+    floor = next((r for r in rows if r["name"] == "TrivialFloor"), None)
+    if floor is not None:
+        head += ["÷ floor: set / get / step"]
     head.append("targets (≤ 2.5 set/get, ≤ 3 step)")
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in rows:
@@ -257,6 +262,8 @@ def table(rows) -> str:
         if before:
             b = r.get("before")
             cells += [f"{b['set']:.2f}", f"{b['get']:.2f}", f"{b['step']:.2f}"] if b else ["–"] * 3
+        if floor is not None:
+            cells.append(" / ".join(f"{r[k] / floor[k]:.2f}" for k in ("set", "get", "step")))
         cells.append(verdict)
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines)
@@ -285,6 +292,15 @@ def measure_in_child(path: Path, calls: int, reset_every: int, costs: bool) -> d
     return json.loads(done.stdout.strip().splitlines()[-1])
 
 
+def least(runs: list[dict]) -> dict:
+    """Each median's smallest over the repeated runs (the run least disturbed by other work)."""
+    row = dict(runs[0])
+    for key, value in row.items():
+        if isinstance(value, float):
+            row[key] = min(r[key] for r in runs)
+    return row
+
+
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--calls", type=int, default=20_000)
@@ -294,6 +310,8 @@ def main(argv=None) -> None:
     ap.add_argument("--compare", type=Path, default=None,
                     help="a folder of the same FMUs built from other sources: measured side by side ('before')")
     ap.add_argument("--compare-label", default="other sources", help="what --compare's FMUs were built from")
+    ap.add_argument("--repeat", type=int, default=3,
+                    help="runs of each FMU (alternating with --compare's); the table keeps each median's smallest")
     ap.add_argument("--docs", type=Path, default=DOCS)
     ap.add_argument("--no-floor", action="store_true", help="skip the trivial pythonfmu FMU")
     ap.add_argument("--no-page", action="store_true", help="print the table, do not write docs/benchmarks.md")
@@ -305,29 +323,37 @@ def main(argv=None) -> None:
         return
     names = [n for n in args.fmus.split(",") if n]
     paths = sorted(args.dist.glob("*.fmu")) if not names else [args.dist / f"{n}.fmu" for n in names]
-    rows = []
+    rows, load = [], [os.getloadavg()[0]]
     with tempfile.TemporaryDirectory(prefix="fmu-calls-floor-") as tmp:
         if not args.no_floor:
             paths = [build_floor(Path(tmp))] + paths
         for path in paths:
-            print(f"{path.stem}: {args.calls} rounds", flush=True)
-            row = measure_in_child(path, args.calls, args.reset, costs=True)
-            if args.compare is not None and (args.compare / path.name).is_file():
-                print(f"{path.stem} (before): {args.calls} rounds", flush=True)
-                row["before"] = measure_in_child(args.compare / path.name, args.calls, args.reset, costs=False)
+            other = args.compare / path.name if args.compare is not None else None
+            runs, before = [], []
+            for k in range(args.repeat):  # alternately: a busy spell of the machine meets both builds
+                print(f"{path.stem}: {args.calls} rounds ({k + 1}/{args.repeat})", flush=True)
+                runs.append(measure_in_child(path, args.calls, args.reset, costs=True))
+                if other is not None and other.is_file():
+                    before.append(measure_in_child(other, args.calls, args.reset, costs=False))
+            row = least(runs)
+            if before:
+                row["before"] = least(before)
             rows.append(row)
+            load.append(os.getloadavg()[0])
     timer = statistics.median(r["timer"] for r in rows)
     compared = (f" The \"before\" columns are the same FMUs built from {args.compare_label}, measured in the "
-                f"same run, each right after its counterpart." if args.compare is not None else "")
+                f"same run, alternating with its counterpart." if args.compare is not None else "")
     body = (f"{measured()}.\n\nMedian of {args.calls} calls of each kind, interleaved (set, get, step), on one "
-            f"instance of each FMU loaded with bare ctypes, each FMU in a process of its own; reset and "
+            f"instance of each FMU loaded with bare ctypes, each FMU in a process of its own, {args.repeat} "
+            f"times (the smallest of the {args.repeat} medians: the run least disturbed); reset and "
             f"initialised again, untimed, every {args.reset} steps. Each time includes the timer's own cost, "
             f"{timer:.2f} µs (the median of an empty interval). TrivialFloor is a pythonfmu FMU with one input, "
             f"one output and an empty doStep (pythonfmu's binary, no shim): the floor of any pythonfmu call. "
             f"\"Model outputs\" and \"model advance\" are the medians of the adapter's `output_values` and "
             f"`advance` called directly in the same process, as many times and reset the same way: the model's "
             f"own cost (physics, a controller's samples) inside a get and a step; the rest of a call is the "
-            f"glue's (ctypes, pythonfmu, the shim, abs_fmu).{compared}\n\n{table(rows)}")
+            f"glue's (ctypes, pythonfmu, the shim, abs_fmu).{compared} The machine's load average (1 min) "
+            f"over the run: {min(load):.1f} to {max(load):.1f} on {os.cpu_count()} cores.\n\n{table(rows)}")
     if args.no_page:
         print(body)
     else:

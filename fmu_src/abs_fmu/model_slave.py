@@ -20,6 +20,7 @@ import math
 
 from abs_physics.errors import ParameterError, require_range
 
+from . import derivatives
 from .slave import AbsSlave
 
 
@@ -38,6 +39,7 @@ class ModelSlave(AbsSlave):
         physics = cls.__dict__.get("PHYSICS")
         if physics is not None:  # presets live with the physics; the adapter only declares its ports
             cls.PRESETS, cls.DEFAULT_PRESET = physics.PRESETS, physics.DEFAULT_PRESET
+            derivatives.install(cls, physics)  # fmi2GetDirectionalDerivative, if the physics has partials
         clash = [v.name for v in cls.VARIABLES if v.name in cls._OWN]
         if clash:
             raise TypeError(f"{cls.__name__}: port names {clash} are ModelSlave's own attributes")

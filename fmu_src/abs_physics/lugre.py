@@ -10,6 +10,7 @@ friction.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, fields
 
 import numpy as np
@@ -96,3 +97,32 @@ def relax_fraction(rate, h):
     small = x < 1e-12
     safe = np.where(small, 1.0, rate)
     return np.where(small, h * (1.0 - 0.5 * x), -np.expm1(-x) / safe)
+
+
+# ------------------------------------------------ partial derivatives (fmi2GetDirectionalDerivative)
+
+def decay_rate_slope(v_r: float, theta: float, p: LuGreParams) -> float:
+    """d a / d v_r of a = theta sigma0 |v_r| / g(v_r) (eq. 3.4.1 with eq. 3.2.1's g), in the form
+
+        da/dv_r = theta sigma0 sgn(v_r) (1/g + (mu_s - mu_c) alpha s^alpha e^(-s^alpha) / g^2),  s = |v_r|/v_s
+
+    (|v_r| g'(v_r) is finite at v_r = 0 for every alpha > 0, g' alone is not for alpha < 1). At v_r = 0,
+    where |v_r| has a kink, it is 0: the mean of the one-sided slopes, what a central difference sees."""
+    if v_r == 0.0:
+        return 0.0
+    s_alpha = (abs(v_r) / p.v_s) ** p.alpha
+    decay = math.exp(-s_alpha)
+    g = p.mu_c + (p.mu_s - p.mu_c) * decay
+    sign = 1.0 if v_r > 0.0 else -1.0
+    return theta * p.sigma0 * sign * (1.0 / g + (p.mu_s - p.mu_c) * p.alpha * s_alpha * decay / (g * g))
+
+
+def bristle_mu_slopes(z: float, v_r: float, theta: float, p: LuGreParams) -> tuple[float, float]:
+    """(d mu / d v_r, d mu / d theta) of mu = sigma0 z + sigma1 (v_r - a z) + sigma2' v_r with the
+    deflection z held (eq. 3.2.1 / 3.4.1; z is the lumped state or the distributed field's mean, whose mu
+    has this same form), a = theta sigma0 |v_r| / g and sigma2' = sigma2 (/ theta if theta_scales_sigma2)."""
+    a = theta * p.sigma0 * abs(v_r) / (p.mu_c + (p.mu_s - p.mu_c) * math.exp(-(abs(v_r) / p.v_s) ** p.alpha))
+    sigma2 = p.sigma2 / theta if p.theta_scales_sigma2 else p.sigma2
+    d_vr = p.sigma1 * (1.0 - z * decay_rate_slope(v_r, theta, p)) + sigma2
+    d_theta = -p.sigma1 * z * a / theta - (sigma2 * v_r / theta if p.theta_scales_sigma2 else 0.0)
+    return d_vr, d_theta

@@ -10,6 +10,9 @@ validated parameters and says, once, how those functions make the model:
 * ``step``         the state after a step h with the inputs held: what the FMU does (exact where it can)
 * ``derivatives``, ``events``, ``breakpoints``  what the reference engine integrates with Radau
 * ``sample``       the discrete update at t0 + k Ts (controllers, ``sample_period``)
+* ``partials``     optional: the outputs' partial derivatives with respect to the inputs they depend
+                   on directly (fmi2GetDirectionalDerivative, the master's loop Newton step); None
+                   where a model has none, and then its FMU says providesDirectionalDerivative="false"
 
 A model object is immutable: states are passed in and returned, never kept, so the FMU adapter
 (one instance, one state) and the reference engine (one state vector for the whole system) each
@@ -108,6 +111,12 @@ class Model:
     def sample(self, t: float, x, u: Inputs, d):
         """The discrete state after a sample at time t (only models with a sample_period)."""
         return d
+
+    #: optional hook ``partials(t, x, u, d=None) -> {output: {input: d output / d input}}`` at this time,
+    #: state and inputs, for every direct dependency its FMU declares (state and parameters held), from
+    #: the model's own equations; None: the model does not provide them (the FMU's master falls back to
+    #: finite differences)
+    partials: ClassVar[Callable | None] = None
 
     def events(self) -> list[Event]:
         """Zero crossings the reference engine must stop at."""

@@ -144,6 +144,12 @@ def wheel_acceleration(omega: float, tire_torque: float, resist: float, J: float
     return 0.0
 
 
+def load_transfer_partials(Fz: float, p: QuarterCarParams) -> dict:
+    """The car's outputs' slopes in its inputs at the load F_z (``QuarterCar.partials``)."""
+    return {"ax": {"Fx": 1.0 / p.m}, "Fz": {"Fx": -p.axle * p.m_eq / p.m if Fz > 0.0 else 0.0},
+            "v": {}, "omega": {}, "x": {}}
+
+
 @dataclass
 class CarState:
     v: float
@@ -233,6 +239,11 @@ class QuarterCar(Model):
     def outputs(self, t, x, u, d=None):
         ax, Fz = self._acceleration_and_load(x, u)
         return {"x": x[0], "v": x[1], "omega": max(x[2], 0.0), "ax": ax, "Fz": Fz}
+
+    def partials(self, t, x, u, d=None):
+        """d a_x / d F_x = 1/m (eq. 4.2) and d F_z / d F_x = -s m_eq / m (eq. 4.8's load transfer; 0 where
+        F_z is held at 0, a wheel lifted off); v, omega and x are states."""
+        return load_transfer_partials(self._acceleration_and_load(x, u)[1], self.car)
 
     def _acceleration_and_load(self, x, u) -> tuple[float, float]:
         """(a_x, F_z) at this state and tire force: eq. 4.2 and the load transfer of eq. 4.8, once."""

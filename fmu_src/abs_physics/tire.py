@@ -86,6 +86,29 @@ class Tire(Model):
         mu = float(self.mu(x, u))
         return {"Fx": mu * u["Fz"], "mu": mu, "kappa": self.kappa(u), "z": self.mean_z(x)}
 
+    def bristle_partials(self, x, z: float, u) -> dict:
+        """``partials`` of a tire whose mu is eq. 3.2.1's with the bristle deflection z held (the LuGre
+        lumped and distributed tires, ``lugre.bristle_mu_slopes``; z of the state x), by the chain rule through
+        v_r = R omega - v, F_x = mu F_z and kappa = v_r / max(|v|, v_eps)."""
+        from .lugre import bristle_mu_slopes  # tire.py stays free of the LuGre module: a static tire needs none
+
+        v_r = self.R * u["omega"] - u["v"]
+        d_vr, d_theta = bristle_mu_slopes(float(z), v_r, u["theta"], self.lugre)
+        mu = {"v": -d_vr, "omega": self.R * d_vr, "theta": d_theta}
+        fz = u["Fz"]
+        fx = {name: fz * slope for name, slope in mu.items()}
+        fx["Fz"] = float(self.mu(x, u))
+        return {"Fx": fx, "mu": mu, "kappa": self.kappa_partials(u), "z": {}}
+
+    def kappa_partials(self, u) -> dict:
+        """d kappa / d (v, omega) of kappa = (R omega - v) / max(|v|, v_eps) (``slip.iso_slip``)."""
+        v = u["v"]
+        den = max(abs(v), self.v_eps)
+        d_v = -1.0 / den
+        if abs(v) > self.v_eps:  # the denominator |v| moves with v too
+            d_v -= (self.R * u["omega"] - v) / (den * den) * (1.0 if v > 0.0 else -1.0)
+        return {"v": d_v, "omega": self.R / den}
+
     # ------------------------------------------------------ the steady curve
     def steady_braking_mu(self, slip_, v, theta, Fz):
         """Steady adhesion mu(lambda, v) >= 0 of a braking wheel (thesis sign) at road factor theta and

@@ -298,7 +298,8 @@ def build_model(model: str, dest: Path = DEFAULT_DEST, force: bool = False, src:
             xml = model_description.complete(
                 z.read("modelDescription.xml"), slave.VARIABLES, guid=guid,
                 generation_tool=f"abs-cosim {__version__} (PythonFMU {pythonfmu_version})",
-                description=getattr(slave, "description", None))
+                description=getattr(slave, "description", None),
+                provides_directional_derivative=getattr(slave, "PROVIDES_DIRECTIONAL_DERIVATIVE", False))
         entries["modelDescription.xml"] = xml
         # the binary's variable table is the completed XML's: what an importer reads is what it checks
         table = tmp / "model_table.h"

@@ -64,8 +64,12 @@ def guid_for(digest: str) -> str:
 
 
 def complete(xml_text: bytes, variables, *, guid: str, generation_tool: str,
-             description: str | None = None) -> bytes:
-    """Return the completed modelDescription.xml for a model with the given ``Var`` table."""
+             description: str | None = None, provides_directional_derivative: bool = False) -> bytes:
+    """Return the completed modelDescription.xml for a model with the given ``Var`` table.
+
+    ``provides_directional_derivative``: the model's physics gives the partials of its outputs in the
+    inputs they depend on directly (abs_fmu.derivatives), so its binary answers
+    fmi2GetDirectionalDerivative for the dependencies ModelStructure/Outputs declares."""
     root = ET.fromstring(xml_text)
     root.set("guid", guid)
     root.set("generationTool", generation_tool)
@@ -75,6 +79,8 @@ def complete(xml_text: bytes, variables, *, guid: str, generation_tool: str,
     cosim = root.find("CoSimulation")
     for flag, value in COSIMULATION_FLAGS.items():
         cosim.set(flag, value)
+    if provides_directional_derivative:
+        cosim.set("providesDirectionalDerivative", "true")
 
     declared = {v.name: v for v in variables}
     scalars = root.find("ModelVariables").findall("ScalarVariable")

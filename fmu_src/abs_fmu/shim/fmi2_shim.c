@@ -705,15 +705,18 @@ fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte bytes[], size
 
 /* ---------------------------------------------------- what this FMU lacks */
 
-/* Never forwarded: pythonfmu only logs for these (fmi2.cpp:501-543). */
+/* Never forwarded: pythonfmu only logs for these (fmi2.cpp:501-543). Directional derivatives are the
+ * shim's own (derivatives.c), from the slave's partials, where the FMU provides them. */
 
 fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference vUnknown_ref[],
                                         size_t nUnknown, const fmi2ValueReference vKnown_ref[], size_t nKnown,
                                         const fmi2Real dvKnown[], fmi2Real dvUnknown[])
 {
-    (void)vUnknown_ref, (void)nUnknown, (void)vKnown_ref, (void)nKnown, (void)dvKnown, (void)dvUnknown;
+    char why[512] = "";
+
     BEGIN(c, MASK_DirectionalDerivative, "fmi2GetDirectionalDerivative");
-    REFUSE("fmi2GetDirectionalDerivative is not supported: this FMU has providesDirectionalDerivative=\"false\"");
+    return state_result(s, directional_derivative(s->inner, vUnknown_ref, nUnknown, vKnown_ref, nKnown, dvKnown,
+                                                  dvUnknown, why, sizeof(why)), why);
 }
 
 fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,

@@ -7,6 +7,7 @@
  *   resource_uri.c   fmuResourceLocation: URI to a path pythonfmu reads correctly
  *   fmu_states.c     FMU-state handles and the serialization envelope around pythonfmu's states
  *   pool.c           pythonfmu's components, reused from one instance to the next
+ *   derivatives.c    fmi2GetDirectionalDerivative from the slave's partials
  */
 #ifndef ABS_SHIM_H
 #define ABS_SHIM_H
@@ -19,6 +20,18 @@
 /* Which FMU this binary is: the builder passes both (-D), from the modelDescription it writes. */
 #ifndef MODEL_IDENTIFIER
 #error "compile with -DMODEL_IDENTIFIER=\"<model>\" -DMODEL_GUID=\"{...}\" (abs_cosim.build does)"
+/* ------------------------------------------------------------ directional derivatives (derivatives.c)
+ *
+ * dvUnknown = (d unknowns / d knowns) dvKnown at the instance's current inputs and state, from the
+ * partials the Python slave gives at hidden value references (abs_fmu/derivatives.py) for the direct
+ * dependencies model_table.h lists. Refuses (fmi2Error, the reason in why) an FMU without
+ * providesDirectionalDerivative, NULL arrays, absurd sizes, and value references that are not this FMU's
+ * Real outputs (unknowns) and inputs (knowns); otherwise returns pythonfmu's status. The state machine is
+ * fmi2_shim.c's. */
+fmi2Status directional_derivative(fmi2Component inner_c, const fmi2ValueReference vUnknown_ref[], size_t nUnknown,
+                                  const fmi2ValueReference vKnown_ref[], size_t nKnown, const fmi2Real dvKnown[],
+                                  fmi2Real dvUnknown[], char *why, size_t why_size);
+
 #endif
 
 /* pythonfmu's FMI functions, resolved from <model>-pythonfmu.so by load_inner. */
@@ -143,5 +156,17 @@ void pool_give_back(PoolSlot *slot);
 void pool_never_reuse(PoolSlot *slot);
 /* Free every idle slot: python_loader.c's unload_inner, before pythonfmu finalises. */
 void pool_drain(void);
+
+/* ------------------------------------------------------------ directional derivatives (derivatives.c)
+ *
+ * dvUnknown = (d unknowns / d knowns) dvKnown at the instance's current inputs and state, from the
+ * partials the Python slave gives at hidden value references (abs_fmu/derivatives.py) for the direct
+ * dependencies model_table.h lists. Refuses (fmi2Error, the reason in why) an FMU without
+ * providesDirectionalDerivative, NULL arrays, absurd sizes, and value references that are not this FMU's
+ * Real outputs (unknowns) and inputs (knowns); otherwise returns pythonfmu's status. The state machine is
+ * fmi2_shim.c's. */
+fmi2Status directional_derivative(fmi2Component inner_c, const fmi2ValueReference vUnknown_ref[], size_t nUnknown,
+                                  const fmi2ValueReference vKnown_ref[], size_t nKnown, const fmi2Real dvKnown[],
+                                  fmi2Real dvUnknown[], char *why, size_t why_size);
 
 #endif

@@ -1,0 +1,90 @@
+"""fmi2GetDirectionalDerivative's channel from the shim to the slave: partials as hidden Real values.
+
+pythonfmu 0.7.0 has no directional derivatives (its fmi2GetDirectionalDerivative only logs), and its C++
+layer reaches the Python slave only through the FMI getters and setters. So the shim
+(``shim/derivatives.c``) asks for the partial d output / d input of each pair it needs with one
+``fmi2GetReal`` at value references no modelDescription.xml publishes:
+
+    PARTIALS_BASE + output_vr * VR_SPAN + input_vr        (output_vr, input_vr < VR_SPAN)
+
+and combines them with the host's seed vector itself (dvUnknown = J dvKnown). The values come from the
+physics (``Model.partials``: analytic, at the current time, state and inputs, what the outputs are read
+from), never from differences of outputs. The shim only asks for pairs the FMU declares as direct
+dependencies (ModelStructure/Outputs) and only of an FMU that declares providesDirectionalDerivative,
+which its builder writes exactly for adapters this module ``install``s on (``PROVIDES``).
+
+A request it cannot answer (a reference that is not a pair of this FMU's output and input, a pair the
+physics does not give) is logged as an error and gives NaN: the shim's call returns fmi2Error.
+"""
+
+from __future__ import annotations
+
+import math
+
+from .total import make_total
+
+#: the first hidden value reference: above any real one (pythonfmu numbers variables 0, 1, ...)
+PARTIALS_BASE = 1 << 30
+#: output_vr and input_vr are each below this (shim/derivatives.c says the same)
+VR_SPAN = 1 << 15
+#: the class attribute the builder reads: the adapter's physics has partials
+PROVIDES = "PROVIDES_DIRECTIONAL_DERIVATIVE"
+
+
+def partial_reference(output_vr: int, input_vr: int) -> int:
+    """The hidden value reference of d output / d input."""
+    return PARTIALS_BASE + output_vr * VR_SPAN + input_vr
+
+
+def provides(physics) -> bool:
+    """Whether the model object class ``physics`` has the optional ``partials`` hook."""
+    return getattr(physics, "partials", None) is not None
+
+
+def install(cls, physics) -> None:
+    """Make the adapter ``cls`` (a ModelSlave whose physics is ``physics``) answer partial requests in
+    its fmi2GetReal, if the physics provides partials; others are left exactly as they were."""
+    setattr(cls, PROVIDES, provides(physics))
+    if not provides(physics) or "get_real" in cls.__dict__:
+        return
+    plain = cls.get_real
+
+    def get_real(self, vrs):
+        if vrs and vrs[0] >= PARTIALS_BASE:  # the shim asks only for partials in such a call
+            return partial_values(self, vrs)
+        return plain(self, vrs)
+
+    cls.get_real = get_real
+    make_total(cls)  # as every method pythonfmu calls: it never raises
+
+
+def partial_values(slave, vrs) -> list[float]:
+    """The partials the hidden references ``vrs`` name, at the slave's current time, state and inputs."""
+    model = slave._built_model()
+    x, d = slave.current_state(model)
+    partials = model.partials(slave._time, x, slave.inputs(), d)
+    values = []
+    for vr in vrs:
+        try:
+            output, input_ = _pair(slave, vr)
+            value = float(partials[output][input_])
+            if not math.isfinite(value):
+                raise ValueError(f"d {output} / d {input_} is {value!r}, not finite")
+            values.append(value)
+        except (KeyError, ValueError, TypeError) as err:
+            what = f"d {err.args[0]}" if isinstance(err, KeyError) else str(err)
+            slave._error(f"fmi2GetDirectionalDerivative: no partial for value reference {vr} ({what})")
+            values.append(math.nan)
+    return values
+
+
+def _pair(slave, vr: int) -> tuple[str, str]:
+    """(output name, input name) of the hidden reference vr; ValueError if it names no such pair."""
+    offset = vr - PARTIALS_BASE
+    output_vr, input_vr = divmod(offset, VR_SPAN)
+    output, input_ = slave.vars.get(output_vr), slave.vars.get(input_vr)
+    kinds = {v.name: v.kind for v in slave.VARIABLES}
+    if (offset < 0 or output is None or input_ is None or kinds.get(output.name) != "output"
+            or kinds.get(input_.name) != "input"):
+        raise ValueError(f"not d output / d input of this FMU (output vr {output_vr}, input vr {input_vr})")
+    return output.name, input_.name

@@ -7,6 +7,12 @@ slowly near one. So the loop is solved by Newton's method on F(x) = G(x) - x wit
 Jacobian: the loops here are small (two or three outputs) and nearly affine, so one Newton step usually
 lands on the solution and a second confirms it. Plain iteration is the fallback where the Jacobian is
 singular.
+
+Where the loop's FMUs give their directional derivatives, the caller passes ``jacobian`` (dG/dx at the
+point G last evaluated, ``loop_jacobian``) and the solver takes Newton steps with it: no evaluation of G
+per unknown. With ``g0`` = G(x0) already known (the master reads the outputs at the previous point's
+solution, which the inputs still hold), a loop whose G is affine (load transfer, F_x = mu F_z) costs one
+evaluation of G: the Newton step from x0 lands on the solution and that evaluation confirms it.
 """
 
 from __future__ import annotations
@@ -48,11 +54,18 @@ def _linear_solve(a: list[list[float]], b: list[float]) -> list[float]:
     return x
 
 
-def solve(G: Callable[[list], list], x0, tol: float = 1e-12, max_iterations: int = 50) -> list[float]:
+def solve(G: Callable[[list], list], x0, tol: float = 1e-12, max_iterations: int = 50, *,
+          jacobian: Callable[[], list] | None = None, g0=None) -> list[float]:
     """The fixed point of G near x0 (sequences of floats); LoopError (with the last residual) if it
-    is not found."""
+    is not found.
+
+    jacobian : dG/dx (rows) at the x G was last called with (or x0, with ``g0``); None: forward
+               differences of G
+    g0       : G(x0) if the caller knows it (an evaluation saved)"""
     x = [float(v) for v in x0]
     n = len(x)
+    if jacobian is not None:
+        return _newton(G, x, list(G(x)) if g0 is None else list(g0), tol, max_iterations, jacobian)
     g = list(G(x))
     for _ in range(max_iterations):
         if _converged(x, g, tol):
@@ -72,6 +85,29 @@ def solve(G: Callable[[list], list], x0, tol: float = 1e-12, max_iterations: int
         except np.linalg.LinAlgError:
             x = g
         g = list(G(x))
+    return _last(x, g, tol, max_iterations)
+
+
+def _newton(G, x, g, tol, max_iterations, jacobian) -> list[float]:
+    """Newton on F(x) = G(x) - x with the FMUs' dG/dx (``solve``)."""
+    for _ in range(max_iterations):
+        if _converged(x, g, tol):
+            return g
+        residual = [gi - xi for xi, gi in zip(x, g)]
+        a = jacobian()
+        for i in range(len(x)):
+            a[i][i] -= 1.0
+        try:
+            dx = _linear_solve(a, residual)
+            x = [xi - di for xi, di in zip(x, dx)]
+        except np.linalg.LinAlgError:
+            x = g
+        g = list(G(x))
+    return _last(x, g, tol, max_iterations)
+
+
+def _last(x, g, tol, max_iterations) -> list[float]:
+    """g if the last iterate converged, else LoopError with its relative change."""
     if _converged(x, g, tol):
         return g
     change = max(abs(gi - xi) / (1.0 + abs(gi)) for xi, gi in zip(x, g))

@@ -10,7 +10,15 @@ dependencies give (``system.propagation``): an output is read after the inputs
 it depends on directly have been set. Outputs that depend on each other within
 the point (an algebraic loop, e.g. a car's load transfer F_z(a_x(F_x)) and a
 tire's F_x(F_z)) are solved together to ``loop_tolerance`` (``loops``: Newton
-on the loop's outputs, which plain iteration would not always reach).
+on the loop's outputs, which plain iteration would not always reach). Where
+every FMU whose outputs are in the loop provides directional derivatives, the
+Newton step uses them (``loop_jacobian``) and starts from the previous point's
+solution: G there (which sets only what the inputs do not hold already) and,
+for a loop as nearly affine as load transfer, one Newton step confirmed by a
+second evaluation. Otherwise the Jacobian is differenced as before, from the
+outputs read at the inputs held. ``loop_evaluations`` counts the evaluations
+(a set of every loop input and a read of every loop output; the differencing
+path's first read counts as one) since initialisation ended.
 
 Initialisation. In initialisation mode the connections are passed on
 repeatedly until no value changes by more than ``init_tolerance`` (relative),
@@ -36,7 +44,7 @@ from typing import Callable
 
 import numpy as np
 
-from . import loops
+from . import loop_jacobian, loops
 from ..fmi.fmu import STATUS, FmuError
 from ..fmi.ports import InstanceIO
 from ..system.results import Result
@@ -87,6 +95,8 @@ class CoSimulation:
         self.io: dict[str, InstanceIO] = {}
         self._columns = None
         self._used = False
+        self._loop_jacobians = {}  # id(LoopGroup) -> LoopJacobian, or None: difference quotients
+        self.loop_evaluations = 0  # loop evaluations since initialisation ended (module docstring)
 
     # ---------------------------------------------------------------- set-up
     def _prepare_instances(self, columns):
@@ -114,6 +124,7 @@ class CoSimulation:
             outputs[c.src].append(c.output)
         for comp, var in columns:
             outputs[comp].append(var)
+        self._loop_jacobians = {}
         self._multiple = {name: comp.step_multiple for name, comp in system.components.items()}
         self.io = {name: InstanceIO(self.instances[name], inputs[name], outputs[name],
                                     comp.output_dependencies())
@@ -205,6 +216,7 @@ class CoSimulation:
             inst.exit_initialization()
             self.io[name].outputs_changed()
         self._propagate(0)
+        self.loop_evaluations = 0
 
     def _pass_on(self, node, k: int) -> float:
         """Read one connected output (if its component is due) and set it into its destinations."""
@@ -244,14 +256,26 @@ class CoSimulation:
         readers = [self._readers[node] for node in due]
 
         def G(x):
+            self.loop_evaluations += 1
             for node_writers, value in zip(writers, x):
                 for write in node_writers:
                     write(value)
             return [read() for read in readers]
 
-        start = [read() for read in readers]
+        key = id(loop)
+        if key not in self._loop_jacobians:
+            self._loop_jacobians[key] = loop_jacobian.for_loop(self.system, loop.outputs, self.io)
+        jacobian = self._loop_jacobians[key] if len(due) == len(loop.outputs) else None
+        previous = [self._cache.get(node) for node in due]
         try:
-            solution = loops.solve(G, start, sc.loop_tolerance, sc.loop_max_iterations)
+            if jacobian is not None and None not in previous:
+                # from the previous solution: G there sets nothing the inputs do not hold already (the
+                # writers skip equal values) unless a Gauss-Seidel step passed a newer output on
+                solution = loops.solve(G, previous, sc.loop_tolerance, sc.loop_max_iterations, jacobian=jacobian)
+            else:
+                self.loop_evaluations += 1
+                start = [read() for read in readers]
+                solution = loops.solve(G, start, sc.loop_tolerance, sc.loop_max_iterations)
         except loops.LoopError as err:
             names = ", ".join(f"{c}.{o}" for c, o in loop.outputs)
             raise SimulationError(f"algebraic loop {{{names}}} at t = {sc.start_time + k * sc.step:g} s {err}") \
@@ -290,7 +314,8 @@ class CoSimulation:
         signals = {f"{c}.{v}": data[:, i] for i, (c, v) in enumerate(columns)}
         return Result(sc.name, "cosim", np.array(times), signals, sc.step,
                       str(sc.stop_when) if sc.stop_when else None, stopped,
-                      info={"algorithm": sc.algorithm, "init_iterations": getattr(self, "init_iterations", None)})
+                      info={"algorithm": sc.algorithm, "init_iterations": getattr(self, "init_iterations", None),
+                            "loop_evaluations": self.loop_evaluations})
 
     @staticmethod
     def _error_info(err, state) -> dict:

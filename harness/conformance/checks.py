@@ -12,6 +12,9 @@ c-host-bare-path   ... and under a PATH of system directories only
 libcosim           the default experiment in libcosim (libcosimpy), outputs identical to FMPy's
 cross-check        an FMI Cross-Check folder, valid by FMPy's rules and reproduced by our import
 documentation      documentation/index.html lists every port and parameter and has the plot
+directional-       fmi2GetDirectionalDerivative equals central differences of the outputs along
+derivatives        the default experiment, where the FMU declares it (``derivatives``); refused
+                   where it declares providesDirectionalDerivative="false"
 =================  ==========================================================================
 
 A check that cannot run here (libcosimpy or gcc missing) fails with the reason: a green table
@@ -33,7 +36,7 @@ from pathlib import Path
 import numpy as np
 
 CHECKS = ("fmpy-validate", "fmutool-check", "fmpy-simulate", "c-host", "c-host-bare-path", "libcosim",
-          "cross-check", "documentation")
+          "cross-check", "documentation", "directional-derivatives")
 
 
 #: relative agreement of libcosim's and FMPy's runs of one FMU (see _libcosim)
@@ -151,6 +154,12 @@ def _documentation(fmu: Path, work: Path) -> tuple[bool, str]:
     return True, "ports, parameters, equations and default-experiment plot"
 
 
+def _directional_derivatives(fmu: Path, work: Path) -> tuple[bool, str]:
+    from .derivatives import check
+
+    return check(fmu, work)
+
+
 RUNNERS = {
     "fmpy-validate": _fmpy_validate,
     "fmutool-check": _fmutool,
@@ -160,6 +169,7 @@ RUNNERS = {
     "libcosim": _libcosim,
     "cross-check": _cross_check,
     "documentation": _documentation,
+    "directional-derivatives": _directional_derivatives,
 }
 
 

@@ -461,6 +461,72 @@ def case_fatal(fmu):
     return out
 
 
+def case_directional(fmu):
+    """fmi2GetDirectionalDerivative with hostile arguments (each refused with a message, nothing written,
+    the instance alive), and good calls: several seeds at once equal the sum of the single ones."""
+    raw = Raw(fmu)
+    raw.instantiate()
+    out = {}
+    dd = raw.fn("fmi2GetDirectionalDerivative")
+    U, D = POINTER(c_uint), POINTER(c_double)
+    dd.argtypes = [c_void_p, U, c_size_t, U, c_size_t, D, D]
+    outputs = [v for v in raw.vars if v.causality == "output" and v.type == "Real"]
+    inputs = [v for v in raw.vars if v.causality == "input" and v.type == "Real"]
+    parameter = next(v for v in raw.vars if v.causality == "parameter")
+    unknown = (c_uint * len(outputs))(*[v.valueReference for v in outputs])
+    known = (c_uint * len(inputs))(*[v.valueReference for v in inputs])
+    seed = (c_double * len(inputs))(*[1.0 + 0.5 * i for i in range(len(inputs))])
+    SENTINEL = 12345.0
+
+    def result():
+        return (c_double * max(1, len(outputs)))(*([SENTINEL] * max(1, len(outputs))))
+
+    def record(label, *args, c=None):
+        got = result()
+        args = [got if a == "out" else a for a in args]
+        status = dd(c_void_p(raw.c if c is None else c), *args)
+        out[label] = {"status": status, "messages": messages(), "written": [v != SENTINEL for v in got]}
+        return got
+
+    record("before initialisation", unknown, c_size_t(1), known, c_size_t(1), seed, "out")
+    raw.call("fmi2SetupExperiment", c_int(0), c_double(0), c_double(0.0), c_int(0), c_double(0))
+    raw.call("fmi2EnterInitializationMode")
+    record("in initialisation", unknown, c_size_t(len(outputs)), known, c_size_t(len(inputs)), seed, "out")
+    raw.call("fmi2ExitInitializationMode")
+    raw.step(0.0)
+    messages()
+    n_out, n_in = c_size_t(len(outputs)), c_size_t(len(inputs))
+    record("vUnknown_ref NULL", None, n_out, known, n_in, seed, "out")
+    record("vKnown_ref NULL", unknown, n_out, None, n_in, seed, "out")
+    record("dvKnown NULL", unknown, n_out, known, n_in, None, "out")
+    record("dvUnknown NULL", unknown, n_out, known, n_in, seed, None)
+    record("nUnknown huge", unknown, c_size_t(1 << 62), known, n_in, seed, "out")
+    record("nKnown huge", unknown, n_out, known, c_size_t((1 << 64) - 1), seed, "out")
+    record("unknown vr", (c_uint * 1)(999999), c_size_t(1), known, n_in, seed, "out")
+    record("hidden partial vr as unknown", (c_uint * 1)((1 << 30) + 5), c_size_t(1), known, n_in, seed, "out")
+    record("input as unknown", (c_uint * 1)(inputs[0].valueReference), c_size_t(1), known, n_in, seed, "out")
+    record("output as known", unknown, n_out, (c_uint * 1)(outputs[0].valueReference), c_size_t(1), seed, "out")
+    record("parameter as known", unknown, n_out, (c_uint * 1)(parameter.valueReference), c_size_t(1), seed,
+           "out")
+    record("nUnknown 0, all NULL", None, c_size_t(0), None, c_size_t(0), None, None)
+    status, hidden = raw.get("Real", [(1 << 30) + 5])  # the channel is not reachable through fmi2GetReal
+    out["getReal of a hidden vr"] = {"status": status, "messages": messages()}
+    # good calls: all seeds at once, and each input alone with a unit seed
+    together = record("all seeds", unknown, n_out, known, n_in, seed, "out")
+    out["together"] = list(together[:len(outputs)])
+    columns = []
+    for i, v in enumerate(inputs):
+        column = record(f"column {v.name}", unknown, n_out, (c_uint * 1)(v.valueReference), c_size_t(1),
+                        (c_double * 1)(1.0), "out")
+        columns.append(list(column[:len(outputs)]))
+    out["columns"] = columns
+    out["seed"] = list(seed)
+    out["outputs"], out["inputs"] = [v.name for v in outputs], [v.name for v in inputs]
+    out["doStep still works"] = raw.step(H)
+    raw.free()
+    return out
+
+
 if __name__ == "__main__":
     result = globals()[f"case_{sys.argv[1]}"](*sys.argv[2:])
     print("RESULT " + json.dumps(result), flush=True)

@@ -222,6 +222,9 @@ def test_null_and_absurd_arguments_unsupported_calls_and_status_inquiries(built_
                "getRealOutputDerivatives": "fmi2GetRealOutputDerivatives is not supported",
                "getStatus value NULL": "fmi2GetStatus: argument value must not be NULL",
                "getRealStatus kind 99": "fmi2GetRealStatus: 99 is not an fmi2StatusKind"}
+    if read_model_description(str(built_fmus[model])).coSimulation.providesDirectionalDerivative:
+        # the case asks for d (first Real) / d (first Real), an input: refused as no output (test_fmu_derivatives)
+        refused["getDirectionalDerivative"] = "fmi2GetDirectionalDerivative: vUnknown_ref[0]"
     for label, text in refused.items():
         assert got[label]["status"] == ERROR and said(got[label]["messages"], text), (label, got[label])
     # as Reference-FMUs: no pending step, so only the last successful time and 'terminated' have values

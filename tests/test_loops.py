@@ -1,4 +1,4 @@
-"""The algebraic-loop solver: Newton on x = G(x) with a finite-difference Jacobian."""
+"""The algebraic-loop solver: Newton on x = G(x) with a finite-difference Jacobian, or the FMUs' own."""
 
 import math
 
@@ -49,3 +49,42 @@ def test_the_small_linear_solver_pivots_and_refuses_a_singular_matrix():
     import numpy as np
     with pytest.raises(np.linalg.LinAlgError):
         _linear_solve([[1.0, 2.0], [2.0, 4.0]], [1.0, 2.0])
+
+
+# ------------------------------------------------------------- with the FMUs' own Jacobian (issue 12)
+def test_with_the_exact_jacobian_an_affine_loop_costs_one_newton_step_from_the_previous_solution():
+    # the same load-transfer loop, dG/dx given (the FMUs' directional derivatives), started from a
+    # previous solution: G(x0) and G(x1), nothing differenced
+    G = Counted(lambda x: [4000.0 - 0.3 * x[1], -0.9 * x[0]])
+    jac = Counted(lambda _: [[0.0, -0.3], [-0.9, 0.0]])
+    fz, fx = solve(G, [5400.0, -4900.0], tol=1e-12, jacobian=lambda: jac(None))
+    exact_fz = 4000.0 / (1.0 - 0.27)
+    assert fz == pytest.approx(exact_fz, rel=1e-13) and fx == pytest.approx(-0.9 * exact_fz, rel=1e-13)
+    assert (G.calls, jac.calls) == (2, 1)
+
+
+def test_with_the_jacobian_a_known_g0_saves_the_first_evaluation_and_a_fixed_point_costs_nothing():
+    G = Counted(lambda x: [4000.0 - 0.3 * x[1], -0.9 * x[0]])
+    x = solve(G, [5400.0, -4900.0], jacobian=lambda: [[0.0, -0.3], [-0.9, 0.0]], g0=[4000.0 + 0.3 * 4900.0,
+                                                                                     -0.9 * 5400.0])
+    assert G.calls == 1 and x == pytest.approx([4000.0 / 0.73, -3600.0 / 0.73], rel=1e-13)
+    G.calls = 0
+    assert solve(G, x, jacobian=lambda: [[0.0, -0.3], [-0.9, 0.0]]) == x and G.calls == 1
+
+
+def test_with_the_jacobian_a_nonlinear_loop_converges_quadratically():
+    last = {}  # dG/dx at the x G was last called with, as the FMUs give it
+
+    def g(x):
+        last["x"] = x[0]
+        return [math.cos(x[0])]
+    G = Counted(g)
+    (x,) = solve(G, [1.0], jacobian=lambda: [[-math.sin(last["x"])]])
+    assert x == pytest.approx(0.7390851332151607, rel=1e-12)
+    assert G.calls <= 6  # Newton: the error squares each step (1e-1, 1e-3, 1e-6, 1e-12)
+
+
+def test_with_a_singular_jacobian_it_iterates_and_still_reports_no_fixed_point():
+    # dG/dx = 1: F' = 0, Newton has no step; the plain iteration x <- G(x) = x + 1 never settles
+    with pytest.raises(LoopError, match=r"did not converge in 4 iterations"):
+        solve(lambda x: [x[0] + 1.0], [0.0], max_iterations=4, jacobian=lambda: [[1.0]])

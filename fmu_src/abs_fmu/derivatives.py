@@ -48,6 +48,8 @@ def install(cls, physics) -> None:
     if not provides(physics) or "get_real" in cls.__dict__:
         return
     plain = cls.get_real
+    cls._partial_pairs = None  # hidden vr -> (output, input), the same for every instance (``_pair``)
+    cls._partial_outputs = tuple(v.name for v in cls.VARIABLES if v.kind == "output")
 
     def get_real(self, vrs):
         if vrs and vrs[0] >= PARTIALS_BASE:  # the shim asks only for partials in such a call
@@ -59,10 +61,13 @@ def install(cls, physics) -> None:
 
 
 def partial_values(slave, vrs) -> list[float]:
-    """The partials the hidden references ``vrs`` name, at the slave's current time, state and inputs."""
+    """The partials the hidden references ``vrs`` name, at the slave's current time, state and inputs.
+    The outputs there go with them (``Model.partials``): the master has just read them, so they come
+    from the slave's cache rather than being computed again."""
     model = slave._built_model()
     x, d = slave.current_state(model)
-    partials = model.partials(slave._time, x, slave.inputs(), d)
+    outputs = {name: slave.output_value(model, name) for name in slave._partial_outputs}
+    partials = model.partials(slave._time, x, slave.inputs(), d, outputs)
     values = []
     for vr in vrs:
         try:
@@ -80,11 +85,15 @@ def partial_values(slave, vrs) -> list[float]:
 
 def _pair(slave, vr: int) -> tuple[str, str]:
     """(output name, input name) of the hidden reference vr; ValueError if it names no such pair."""
-    offset = vr - PARTIALS_BASE
-    output_vr, input_vr = divmod(offset, VR_SPAN)
-    output, input_ = slave.vars.get(output_vr), slave.vars.get(input_vr)
-    kinds = {v.name: v.kind for v in slave.VARIABLES}
-    if (offset < 0 or output is None or input_ is None or kinds.get(output.name) != "output"
-            or kinds.get(input_.name) != "input"):
+    pairs = type(slave)._partial_pairs
+    if pairs is None:  # once per class: every (output, input) of its variables
+        kinds = {v.name: v.kind for v in slave.VARIABLES}
+        by_kind = {kind: [(r, v.name) for r, v in slave.vars.items() if kinds.get(v.name) == kind]
+                   for kind in ("output", "input")}
+        pairs = {partial_reference(o, i): (out, inp) for o, out in by_kind["output"] for i, inp in by_kind["input"]}
+        type(slave)._partial_pairs = pairs
+    pair = pairs.get(vr)
+    if pair is None:
+        output_vr, input_vr = divmod(vr - PARTIALS_BASE, VR_SPAN)
         raise ValueError(f"not d output / d input of this FMU (output vr {output_vr}, input vr {input_vr})")
-    return output.name, input_.name
+    return pair

@@ -192,10 +192,10 @@ class LuGreDistributedTire(Tire):
     def mean_z(self, x):
         return mean_deflection(x, self.grid)
 
-    def partials(self, t, x, u, d=None):
+    def partials(self, t, x, u, d=None, outputs=None):
         """The outputs' slopes in the inputs with the field held: mu reads it only through its mean
         (``mu`` above), so they are the lumped tire's at z = the mean (``Tire.bristle_partials``)."""
-        return self.bristle_partials(x, self.mean_z(x), u)
+        return self.bristle_partials(x, u, outputs)
 
     def derivatives(self, t, x, u, d=None):
         return field_rate(x, self.v_r(u), self.rim_speed(u), u["theta"], self.lugre, self.grid)

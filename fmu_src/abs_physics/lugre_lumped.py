@@ -93,9 +93,9 @@ class LuGreLumpedTire(Tire):
     def mean_z(self, x):
         return float(x[0])
 
-    def partials(self, t, x, u, d=None):
+    def partials(self, t, x, u, d=None, outputs=None):
         """The outputs' slopes in the inputs with z held (``Tire.bristle_partials``)."""
-        return self.bristle_partials(x, x[0], u)
+        return self.bristle_partials(x, u, outputs)
 
     def derivatives(self, t, x, u, d=None):
         return [z_rate(x[0], self.v_r(u), u["theta"], self.lugre)]

@@ -112,10 +112,11 @@ class Model:
         """The discrete state after a sample at time t (only models with a sample_period)."""
         return d
 
-    #: optional hook ``partials(t, x, u, d=None) -> {output: {input: d output / d input}}`` at this time,
-    #: state and inputs, for every direct dependency its FMU declares (state and parameters held), from
-    #: the model's own equations; None: the model does not provide them (the FMU's master falls back to
-    #: finite differences)
+    #: optional hook ``partials(t, x, u, d=None, outputs=None) -> {output: {input: d output / d input}}``
+    #: at this time, state and inputs, for every direct dependency its FMU declares (state and parameters
+    #: held), from the model's own equations; ``outputs``: ``outputs(t, x, u, d)`` if the caller has them
+    #: (the FMU has: a partial that equals an output reuses it). None: the model does not provide them
+    #: (the master falls back to finite differences)
     partials: ClassVar[Callable | None] = None
 
     def events(self) -> list[Event]:

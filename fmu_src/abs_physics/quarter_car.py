@@ -240,10 +240,11 @@ class QuarterCar(Model):
         ax, Fz = self._acceleration_and_load(x, u)
         return {"x": x[0], "v": x[1], "omega": max(x[2], 0.0), "ax": ax, "Fz": Fz}
 
-    def partials(self, t, x, u, d=None):
+    def partials(self, t, x, u, d=None, outputs=None):
         """d a_x / d F_x = 1/m (eq. 4.2) and d F_z / d F_x = -s m_eq / m (eq. 4.8's load transfer; 0 where
         F_z is held at 0, a wheel lifted off); v, omega and x are states."""
-        return load_transfer_partials(self._acceleration_and_load(x, u)[1], self.car)
+        fz = outputs["Fz"] if outputs is not None else self._acceleration_and_load(x, u)[1]
+        return load_transfer_partials(fz, self.car)
 
     def _acceleration_and_load(self, x, u) -> tuple[float, float]:
         """(a_x, F_z) at this state and tire force: eq. 4.2 and the load transfer of eq. 4.8, once."""

@@ -86,18 +86,20 @@ class Tire(Model):
         mu = float(self.mu(x, u))
         return {"Fx": mu * u["Fz"], "mu": mu, "kappa": self.kappa(u), "z": self.mean_z(x)}
 
-    def bristle_partials(self, x, z: float, u) -> dict:
-        """``partials`` of a tire whose mu is eq. 3.2.1's with the bristle deflection z held (the LuGre
-        lumped and distributed tires, ``lugre.bristle_mu_slopes``; z of the state x), by the chain rule through
-        v_r = R omega - v, F_x = mu F_z and kappa = v_r / max(|v|, v_eps)."""
+    def bristle_partials(self, x, u, outputs=None) -> dict:
+        """``partials`` of a tire whose mu is eq. 3.2.1's with the mean bristle deflection z held (the LuGre
+        lumped and distributed tires, ``lugre.bristle_mu_slopes``), by the chain rule through
+        v_r = R omega - v, F_x = mu F_z and kappa = v_r / max(|v|, v_eps); z and mu from ``outputs`` when
+        given (the same values: ``outputs`` above)."""
         from .lugre import bristle_mu_slopes  # tire.py stays free of the LuGre module: a static tire needs none
 
-        v_r = self.R * u["omega"] - u["v"]
+        z = outputs["z"] if outputs is not None else self.mean_z(x)
+        v_r = self.R * u["omega"] - u["v"]  # slip.relative_velocity's arithmetic, on floats
         d_vr, d_theta = bristle_mu_slopes(float(z), v_r, u["theta"], self.lugre)
         mu = {"v": -d_vr, "omega": self.R * d_vr, "theta": d_theta}
         fz = u["Fz"]
         fx = {name: fz * slope for name, slope in mu.items()}
-        fx["Fz"] = float(self.mu(x, u))
+        fx["Fz"] = outputs["mu"] if outputs is not None else float(self.mu(x, u))
         return {"Fx": fx, "mu": mu, "kappa": self.kappa_partials(u), "z": {}}
 
     def kappa_partials(self, u) -> dict:

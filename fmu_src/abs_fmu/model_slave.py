@@ -21,6 +21,7 @@ import math
 
 from abs_physics.errors import ParameterError, require_range
 
+from . import derivatives
 from .slave import AbsSlave
 
 
@@ -35,6 +36,7 @@ class ModelSlave(AbsSlave):
         physics = cls.__dict__.get("PHYSICS")
         if physics is not None:  # presets live with the physics; the adapter only declares its ports
             cls.PRESETS, cls.DEFAULT_PRESET = physics.PRESETS, physics.DEFAULT_PRESET
+            derivatives.install(cls, physics)  # fmi2GetDirectionalDerivative, if the physics has partials
 
     def __init__(self, **kwargs):
         self._time = 0.0

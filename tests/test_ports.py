@@ -59,10 +59,12 @@ def test_staging_and_caching_change_no_result(built_fmus, monkeypatch, scenario,
     assert calls < (0.55 if algorithm == "gauss-seidel" else 0.72) * plain_calls, (calls, plain_calls)
 
 
-def test_panic_dry_makes_about_34_fmi_calls_a_step(built_fmus, monkeypatch):
-    """6 doStep, the loop's Newton solve (~14 calls), the rest one batched read per component."""
+def test_panic_dry_makes_about_27_fmi_calls_a_step(built_fmus, monkeypatch):
+    """6 doStep, the loop's Newton solve, the rest one batched read per component. With the car's and the
+    tire's directional derivatives (issue 12) the loop takes 2 evaluations a step and 2 derivative calls:
+    27.4 calls a step (measured 2026-12-19); with finite differences it took 5.1 evaluations, ~34 calls."""
     _, calls = _run("panic-dry", InstanceIO, monkeypatch)
-    assert 30 < calls < 38
+    assert 25 < calls < 30
 
 
 def _car_io(fmus):

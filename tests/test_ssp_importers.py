@@ -132,14 +132,16 @@ def test_each_copy_carries_its_components_values_and_stays_valid(archives, tmp_p
 def test_a_copy_passes_every_fmu_check(archives, tmp_path):
     """abs-cosim validate on the car's and the tire's copies: fmpy validate, fmutool, fmpy simulate
     (which extracts no modelDescription.xml: the copy reads its values from resources/), the C host,
-    libcosim, the cross-check and the page."""
+    libcosim, the cross-check, the page and the directional derivatives (both provide them)."""
     with zipfile.ZipFile(archives["panic-dry"]) as z:
         z.extractall(tmp_path)
     copies = [str(tmp_path / "resources" / f"{m}.fmu") for m in ("QuarterCar", "LuGreDistributedTire")]
     done = _cli("validate", *copies, "--json")
     assert done.returncode == 0, done.stdout[-2000:] + done.stderr
     results = json.loads(done.stdout)
-    assert results["passed"] and len(results["checks"]) == 16, results
+    assert results["passed"] and len(results["checks"]) == 18, results
+    assert sorted(c["fmu"] for c in results["checks"] if c["check"] == "directional-derivatives") == \
+        ["LuGreDistributedTire", "QuarterCar"]
 
 
 def test_the_copy_starts_at_its_values_without_any_setting(archives, tmp_path):

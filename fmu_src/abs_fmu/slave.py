@@ -214,6 +214,8 @@ class AbsSlave(Fmi2Slave):
         for var in self.VARIABLES:
             self._register(var)
         self._ports = _ports(type(self), self.vars)
+        # a subclass that checks inputs its own way (an SSP copy's _set_input) gets every set the full way
+        self._fast_inputs = type(self)._set_input is AbsSlave._set_input
 
     # ----------------------------------------------------------------- hooks
     def build_model(self, values: dict) -> Any:
@@ -405,7 +407,7 @@ class AbsSlave(Fmi2Slave):
         # parameter, is set again the full way (setting an input twice to one value changes nothing)
         try:
             self._cache = None
-            if self._broken is None and not more and len(vrs) == len(values):
+            if self._broken is None and self._fast_inputs and not more and len(vrs) == len(values):
                 ranges, u = self._ports.real_in_range, self._u
                 for vr, x in zip(vrs, values):
                     name, lo, hi = ranges[vr]

@@ -81,7 +81,7 @@ class {model}{suffix}(_Model):
             if var.kind == "parameter":
                 self._raw[var.name] = starts[var.name]
             elif var.kind == "input":
-                setattr(self, var.name, starts[var.name])
+                super()._set_input(var, starts[var.name])  # checked as any set; not the 0.0 refusal below
 
     def do_step(self, current_time, step_size):
         self._before_first_step = False
@@ -95,7 +95,7 @@ class {model}{suffix}(_Model):
             self._error(f"{{self._component}}.{{var.name}} = 0 before the first step is out of range, allowed "
                         f"{{allowed}} for the {{what}}: the importer set this input to 0.0, not its connected "
                         f"output's value; FMPy's simulate_ssp starts every connector at 0.0 (this FMU starts it "
-                        f"at {{getattr(self, var.name)!r}}). Run the SSP in libcosim, ecospy or "
+                        f"at {{self.inputs()[var.name]!r}}). Run the SSP in libcosim, ecospy or "
                         f"'abs-cosim run FILE.ssp --engine fmpy-ssp'")
             return
         super()._set_input(var, value)

@@ -93,6 +93,16 @@ DEBIAN_LIBPYTHON = Path("/usr/lib/x86_64-linux-gnu") / f"libpython{sys.version_i
 BUILD_LIBPYTHON = Path(sysconfig.get_config_var("LIBDIR")) / sysconfig.get_config_var("INSTSONAME")
 
 
+def _needs_debian_libpython():
+    """The README's test command must pass on a fresh machine without it; CI (.ci/run installs it) must not skip."""
+    import os
+
+    why = f"{DEBIAN_LIBPYTHON} is missing: apt-get install -y libpython3.11 (.ci/run installs it)"
+    if os.environ.get("CI") == "true":
+        pytest.fail(why)
+    pytest.skip(why)
+
+
 def _moved(fmu: Path, tmp_path: Path) -> Path:
     """A copy of fmu whose recorded environment is gone, as on a machine the FMU was copied to."""
     text = zipfile.ZipFile(fmu).read("resources/python-environment.txt").decode()
@@ -112,7 +122,7 @@ def test_with_the_build_environment_gone_an_fmu_runs_on_a_python_of_this_machine
                                                                                  fallback):
     extra_env, libpython = FALLBACKS[fallback]
     if not libpython.is_file():
-        pytest.fail(f"{libpython} is missing: .ci/run installs Debian's libpython3.11")
+        _needs_debian_libpython()
     result = compare_with_fmpy(_moved(built_fmus[model], tmp_path), SYSTEM_PATH, python=str(libpython),
                                extra_env=extra_env)
     assert result.passed, result.detail  # outputs bit-identical to FMPy's in this process
@@ -128,7 +138,7 @@ def test_with_the_build_environment_gone_an_fmu_runs_on_a_python_of_this_machine
 def test_with_the_build_environment_gone_the_distributed_tire_says_what_it_misses(built_fmus, tmp_path):
     """Debian's python3 has no numpy (checked): the instantiation fails and the log says why and what to do."""
     if not DEBIAN_LIBPYTHON.is_file():
-        pytest.fail(f"{DEBIAN_LIBPYTHON} is missing: .ci/run installs Debian's libpython3.11")
+        _needs_debian_libpython()
     no_numpy = subprocess.run(["/usr/bin/python3", "-c", "import numpy"], capture_output=True).returncode != 0
     if not no_numpy:
         pytest.skip("this machine's Debian python3 has numpy: the distributed tire would run")

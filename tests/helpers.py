@@ -1,5 +1,8 @@
 """Helpers several test modules share (a plain module, not collected: no test module imports another)."""
 
+import json
+import subprocess
+import sys
 import zipfile
 from pathlib import Path
 
@@ -54,3 +57,20 @@ def simulink_example_in_its_own_units(ctrl=1):
     frac = (previous[0] - stop) / (previous[0] - x[0])
     distance = previous[4] + frac * (x[4] - previous[4])
     return distance * 0.3048, t - dt + frac * dt
+
+
+SHIM_CASES = Path(__file__).with_name("shim_cases.py")
+
+
+def shim_case(case: str, *args) -> dict:
+    """A case of shim_cases.py in its own process (a call that used to crash takes only it down): its RESULT."""
+    run = subprocess.run([sys.executable, str(SHIM_CASES), case, *map(str, args)], capture_output=True,
+                         text=True, timeout=240)
+    assert run.returncode == 0, f"{case} {args}: exit {run.returncode}\n{run.stdout[-3000:]}\n{run.stderr[-3000:]}"
+    line = next(line for line in run.stdout.splitlines() if line.startswith("RESULT "))
+    return json.loads(line[len("RESULT "):])
+
+
+def said(messages, *parts) -> bool:
+    """One message holds every part."""
+    return any(all(p in m for p in parts) for m in messages)

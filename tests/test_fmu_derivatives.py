@@ -6,10 +6,7 @@ answers."""
 
 from __future__ import annotations
 
-import json
 import math
-import subprocess
-import sys
 import zipfile
 from pathlib import Path
 
@@ -26,23 +23,12 @@ from abs_physics.registry import MODELS
 from abs_physics.quarter_car import QuarterCar
 
 from conftest import ALL_MODELS
+from helpers import said, shim_case as child
 
 #: the models whose physics has the ``partials`` hook
 PROVIDING = ("QuarterCar", "LuGreLumpedTire", "LuGreDistributedTire")
-CASES = Path(__file__).parent / "shim_cases.py"
 
 
-def child(case: str, *args) -> dict:
-    """A case of shim_cases.py in its own process (a call that used to crash takes only it down)."""
-    run = subprocess.run([sys.executable, str(CASES), case, *map(str, args)], capture_output=True, text=True,
-                         timeout=240)
-    assert run.returncode == 0, f"{case} {args}: exit {run.returncode}\n{run.stdout[-3000:]}\n{run.stderr[-3000:]}"
-    line = next(line for line in run.stdout.splitlines() if line.startswith("RESULT "))
-    return json.loads(line[len("RESULT "):])
-
-
-def said(messages, *parts) -> bool:
-    return any(all(p in m for p in parts) for m in messages)
 
 
 def test_exactly_the_models_with_partials_declare_directional_derivatives(built_fmus):

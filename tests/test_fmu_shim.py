@@ -9,9 +9,6 @@ docs/dev/issue-11-findings.md.
 
 from __future__ import annotations
 
-import json
-import subprocess
-import sys
 import zipfile
 from pathlib import Path
 
@@ -20,22 +17,11 @@ from fmpy import read_model_description
 
 from abs_cosim.build import model_table
 from conftest import ALL_MODELS
+from helpers import said, shim_case as child
 
-CASES = Path(__file__).with_name("shim_cases.py")
 ERROR, DISCARD = 3, 2
 
 
-def child(case: str, *args) -> dict:
-    run = subprocess.run([sys.executable, str(CASES), case, *map(str, args)], capture_output=True, text=True,
-                         timeout=240)
-    assert run.returncode == 0, f"{case} {args}: exit {run.returncode}\n{run.stdout[-3000:]}\n{run.stderr[-3000:]}"
-    line = next(line for line in run.stdout.splitlines() if line.startswith("RESULT "))
-    return json.loads(line[len("RESULT "):])
-
-
-def said(messages, *parts) -> bool:
-    """One message holds every part."""
-    return any(all(p in m for p in parts) for m in messages)
 
 
 def article(kind: str) -> str:

@@ -79,11 +79,7 @@ def solve(G: Callable[[list], list], x0, tol: float = 1e-12, max_iterations: int
             column = G(probe)
             for i in range(n):
                 jacobian[i][j] = (column[i] - g[i]) / step - (1.0 if i == j else 0.0)
-        try:
-            dx = _linear_solve(jacobian, residual)
-            x = [xi - di for xi, di in zip(x, dx)]
-        except np.linalg.LinAlgError:
-            x = g
+        x = _newton_update(x, g, jacobian, residual)
         g = list(G(x))
     return _last(x, g, tol, max_iterations)
 
@@ -97,13 +93,18 @@ def _newton(G, x, g, tol, max_iterations, jacobian) -> list[float]:
         a = jacobian()
         for i in range(len(x)):
             a[i][i] -= 1.0
-        try:
-            dx = _linear_solve(a, residual)
-            x = [xi - di for xi, di in zip(x, dx)]
-        except np.linalg.LinAlgError:
-            x = g
+        x = _newton_update(x, g, a, residual)
         g = list(G(x))
     return _last(x, g, tol, max_iterations)
+
+
+def _newton_update(x, g, a, residual) -> list[float]:
+    """x - a^-1 residual; where a is singular, g (a fixed-point step)."""
+    try:
+        dx = _linear_solve(a, residual)
+    except np.linalg.LinAlgError:
+        return g
+    return [xi - di for xi, di in zip(x, dx)]
 
 
 def _last(x, g, tol, max_iterations) -> list[float]:

@@ -4,7 +4,7 @@ import math
 
 import pytest
 
-from abs_cosim.engines.loops import LoopError, _linear_solve, solve
+from abs_cosim.engines.loops import LoopError, _gauss, _linear_solve, _linear_solve_2, solve
 
 
 class Counted:
@@ -49,6 +49,25 @@ def test_the_small_linear_solver_pivots_and_refuses_a_singular_matrix():
     import numpy as np
     with pytest.raises(np.linalg.LinAlgError):
         _linear_solve([[1.0, 2.0], [2.0, 4.0]], [1.0, 2.0])
+
+
+def test_the_written_out_2x2_solver_is_the_elimination_to_the_last_bit():
+    """The car-tire loop's solve takes the written-out path; a changed bit would change every stop."""
+    import random
+    import numpy as np
+    rng = random.Random(12)
+    special = [0.0, -0.0, 1.0, -1.0, 1e-300, 3.0, -3.0, math.inf, math.nan]
+    cases = [[rng.uniform(-5, 5) * 10 ** rng.randint(-8, 8) for _ in range(6)] for _ in range(20000)]
+    cases += [[rng.choice(special) for _ in range(6)] for _ in range(20000)]
+    for a00, a01, a10, a11, b0, b1 in cases:
+        try:
+            expected = _gauss([[a00, a01], [a10, a11]], [b0, b1])
+        except np.linalg.LinAlgError:
+            with pytest.raises(np.linalg.LinAlgError):
+                _linear_solve_2(a00, a01, a10, a11, b0, b1)
+            continue
+        got = _linear_solve_2(a00, a01, a10, a11, b0, b1)
+        assert [repr(v) for v in got] == [repr(v) for v in expected], (a00, a01, a10, a11, b0, b1)
 
 
 # ------------------------------------------------------------- with the FMUs' own Jacobian (issue 12)

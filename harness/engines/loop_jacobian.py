@@ -26,16 +26,16 @@ class LoopJacobian:
 
     def __init__(self, nodes, parts):
         self.n = len(nodes)
-        self._parts = parts  # [(flush, call, component, unknown vrs, [(input vr, j)], [row i], fail)]
+        # [(flush, call, component, unknown vrs, how many, [(input vr, j)], [row i], fail, result array)]
+        self._parts = [part + ((ctypes.c_double * part[4])(),) for part in parts]
 
     def __call__(self) -> list[list[float]]:
         n = self.n
         jacobian = [[0.0] * n for _ in range(n)]
-        for flush, call, component, unknowns, knowns, rows, fail in self._parts:
+        for flush, call, component, unknowns, count, knowns, rows, fail, out in self._parts:
             flush()  # the derivative is at the inputs G last set (staged until the next call)
-            out = (ctypes.c_double * len(unknowns))()
             for known_vr, j in knowns:
-                status = call(component, unknowns, len(unknowns), known_vr, 1, _ONE, out)
+                status = call(component, unknowns, count, known_vr, 1, _ONE, out)
                 if status > _WARNING:
                     raise fail("fmi2GetDirectionalDerivative", status)
                 for row, value in zip(rows, out):
@@ -74,5 +74,5 @@ def for_loop(system, nodes, io) -> LoopJacobian | None:
             continue
         inst = io[comp].instance
         parts.append((io[comp].flush, inst.c_function("fmi2GetDirectionalDerivative"), inst.component,
-                      unknowns, knowns, rows, inst.fail))
+                      unknowns, len(rows), knowns, rows, inst.fail))
     return LoopJacobian(nodes, parts)

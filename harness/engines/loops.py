@@ -28,7 +28,10 @@ class LoopError(RuntimeError):
 
 
 def _converged(x, g, tol: float) -> bool:
-    return all(abs(gi - xi) <= tol * (1.0 + abs(gi)) for xi, gi in zip(x, g))
+    for xi, gi in zip(x, g):  # a plain loop: this runs twice a step, a generator costs twice as much
+        if not abs(gi - xi) <= tol * (1.0 + abs(gi)):
+            return False
+    return True
 
 
 def _linear_solve(a: list[list[float]], b: list[float]) -> list[float]:
@@ -36,6 +39,13 @@ def _linear_solve(a: list[list[float]], b: list[float]) -> list[float]:
 
     The loops here have two or three unknowns, where plain Python is several times faster than
     numpy's per-call overhead."""
+    if len(b) == 2:
+        return _linear_solve_2(a[0][0], a[0][1], a[1][0], a[1][1], b[0], b[1])
+    return _gauss(a, b)
+
+
+def _gauss(a: list[list[float]], b: list[float]) -> list[float]:
+    """``_linear_solve`` of any size."""
     n = len(b)
     m = [row[:] + [bi] for row, bi in zip(a, b)]
     for col in range(n):
@@ -52,6 +62,23 @@ def _linear_solve(a: list[list[float]], b: list[float]) -> list[float]:
     for r in range(n - 1, -1, -1):
         x[r] = (m[r][n] - sum(m[r][c] * x[c] for c in range(r + 1, n))) / m[r][r]
     return x
+
+
+def _linear_solve_2(a00, a01, a10, a11, b0, b1) -> list[float]:
+    """``_linear_solve`` of a 2 x 2 system (the car-tire loop's), written out: the same operations in
+    the same order, so the same result to the last bit, at a fifth of the cost."""
+    if abs(a10) > abs(a00):  # the pivot: max() keeps the first of equal magnitudes
+        a00, a01, b0, a10, a11, b1 = a10, a11, b1, a00, a01, b0
+    if a00 == 0.0 or not math.isfinite(a00):
+        raise np.linalg.LinAlgError("singular matrix")
+    f = a10 / a00
+    if f:
+        a11 -= f * a01
+        b1 -= f * b0
+    if a11 == 0.0 or not math.isfinite(a11):
+        raise np.linalg.LinAlgError("singular matrix")
+    x1 = b1 / a11
+    return [(b0 - (0 + a01 * x1)) / a00, x1]  # 0 +: the generic sum()'s start, for the sign of a zero
 
 
 def solve(G: Callable[[list], list], x0, tol: float = 1e-12, max_iterations: int = 50, *,

@@ -44,7 +44,7 @@ from typing import Callable
 
 import numpy as np
 
-from . import loop_jacobian, loops
+from . import loop_jacobian, loops, schedule
 from ..fmi.fmu import STATUS, FmuError
 from ..fmi.ports import InstanceIO
 from ..system.results import Result
@@ -95,7 +95,9 @@ class CoSimulation:
         self.io: dict[str, InstanceIO] = {}
         self._columns = None
         self._used = False
-        self._loop_jacobians = {}  # id(LoopGroup) -> LoopJacobian, or None: difference quotients
+        self._cache = {}  # (component, output) -> its value at the last communication point
+        self._loop_solvers = {}  # id(LoopGroup) -> its solver (_loop_solver)
+        self._schedule = None  # one step as straight-line code (schedule.py), made with the inputs and outputs
         self.loop_evaluations = 0  # loop evaluations since initialisation ended (module docstring)
 
     # ---------------------------------------------------------------- set-up
@@ -124,7 +126,6 @@ class CoSimulation:
             outputs[c.src].append(c.output)
         for comp, var in columns:
             outputs[comp].append(var)
-        self._loop_jacobians = {}
         self._multiple = {name: comp.step_multiple for name, comp in system.components.items()}
         self.io = {name: InstanceIO(self.instances[name], inputs[name], outputs[name],
                                     comp.output_dependencies())
@@ -132,15 +133,21 @@ class CoSimulation:
         self._readers = {}   # (component, variable) -> () -> value
         self._writers = {}   # (component, output) -> [(destination's step multiple, (value) -> None)]
         self._gauss_seidel_inputs = {name: [] for name in system.components}  # [(source, read, write)]
+        self._labels = {}  # id(reader or writer) -> its name in the schedule
         for c in system.connections:
             node = (c.src, c.output)
             read = self._readers.setdefault(node, self.io[c.src].reader(c.output))
             write = self.io[c.dst].writer(c.input)
+            self._labels[id(write)] = f"set_{c.dst}_{c.input}"
             self._writers.setdefault(node, []).append((self._multiple[c.dst], write))
             self._gauss_seidel_inputs[c.dst].append((c.src, read, write))
         for node in columns:
             self._readers.setdefault(node, self.io[node[0]].reader(node[1]))
+        self._labels.update((id(read), f"get_{c}_{o}") for (c, o), read in self._readers.items())
         self._recorders = [(node, self._readers[node]) for node in columns]
+        self._loop_solvers = {id(item): self._loop_solver(item) for item in system.propagation
+                              if isinstance(item, LoopGroup)}
+        self._schedule = schedule.build(self)
 
     def close(self) -> None:
         for inst in self.instances.values():
@@ -174,16 +181,18 @@ class CoSimulation:
             stop_column = columns.index((stop.component, stop.variable)) if stop else None
             self._record(rows, times, t0)
             stopped = False
+            advance, propagate = self._schedule.advance, self._schedule.propagate
+            last = n_steps - 1
             for k in range(n_steps):
-                t = t0 + k * h
-                state.update(time=t, k=k)
-                self._step_all(k, t, h)
-                state.update(time=t0 + (k + 1) * h, k=k + 1)
-                self._propagate(k + 1)
-                self._record(rows, times, t0 + (k + 1) * h)
-                if progress and (k % 200 == 0 or k == n_steps - 1):
+                t = state["time"] = t0 + k * h
+                advance(k, t, h)
+                t = state["time"] = t0 + (k + 1) * h
+                row = propagate(k + 1)
+                rows.append(row)
+                times.append(t)
+                if progress and (k % 200 == 0 or k == last):
                     progress(k + 1, n_steps)
-                if stop and stop.holds(rows[-1][stop_column]):
+                if stop and stop.holds(row[stop_column]):
                     stopped = True
                     break
         except (FmuError, SimulationError) as err:
@@ -201,7 +210,7 @@ class CoSimulation:
             if params[name]:
                 inst.set(**params[name])
             self.io[name].outputs_changed()
-        self._cache = {}
+        self._cache.clear()
         for iteration in range(1, sc.init_max_iterations + 1):
             change = self._propagate(0)
             if change <= sc.init_tolerance:
@@ -236,22 +245,66 @@ class CoSimulation:
         largest = 0.0
         for item in self.system.propagation:
             if isinstance(item, LoopGroup):
-                change = self._solve_loop(item, k)
+                change = self._loop_solvers[id(item)](k)
             else:
                 change = self._pass_on(item, k)
             if change > largest:
                 largest = change
         return largest
 
-    def _solve_loop(self, loop: LoopGroup, k: int) -> float:
-        """An algebraic loop (outputs that depend on each other within the point): solve x = G(x)."""
+    def _loop_solver(self, loop: LoopGroup) -> Callable[[int, bool], float]:
+        """The solver of an algebraic loop (outputs that depend on each other within the point):
+        ``solve(k, measure=True)`` solves x = G(x) at step k, leaves the solution in the cache and
+        passes it on; returns the largest relative change of the loop's outputs if ``measure``."""
         sc = self.system.scenario
-        due = [node for node in loop.outputs if k % self._multiple[node[0]] == 0]
-        for node in loop.outputs:
-            if node not in due:  # a slower component's held output takes part as a constant
-                self._pass_on(node, k)
-        if not due:
-            return 0.0
+        multiple, cache = self._multiple, self._cache
+        nodes = loop.outputs
+        jacobian = loop_jacobian.for_loop(self.system, nodes, self.io)
+        rates = {multiple[c] for c, _ in nodes} | {m for node in nodes for m, _ in self._writers[node]}
+        # at a step where every component of the loop is due (at every step when all run at the base
+        # rate) what G sets and reads is fixed: made once here
+        every, always = self._loop_map(nodes, 0), rates == {1}
+
+        def solve(k: int, measure: bool = True) -> float:
+            if always or all(k % m == 0 for m in rates):
+                due, writers, readers, G = every
+            else:
+                due = [node for node in nodes if k % multiple[node[0]] == 0]
+                for node in nodes:
+                    if node not in due:  # a slower component's held output takes part as a constant
+                        self._pass_on(node, k)
+                if not due:
+                    return 0.0
+                due, writers, readers, G = self._loop_map(due, k)
+            previous = [cache.get(node) for node in due]
+            try:
+                if jacobian is not None and len(due) == len(nodes) and None not in previous:
+                    # from the previous solution: G there sets nothing the inputs do not hold already (the
+                    # writers skip equal values) unless a Gauss-Seidel step passed a newer output on
+                    solution = loops.solve(G, previous, sc.loop_tolerance, sc.loop_max_iterations, jacobian=jacobian)
+                else:
+                    self.loop_evaluations += 1
+                    start = [read() for read in readers]
+                    solution = loops.solve(G, start, sc.loop_tolerance, sc.loop_max_iterations)
+            except loops.LoopError as err:
+                names = ", ".join(f"{c}.{o}" for c, o in nodes)
+                raise SimulationError(f"algebraic loop {{{names}}} at t = {sc.start_time + k * sc.step:g} s {err}") \
+                    from None
+            largest = 0.0
+            for node, node_writers, value in zip(due, writers, solution):
+                value = float(value)
+                if measure:
+                    largest = max(largest, _change(cache.get(node), value))
+                cache[node] = value
+                for write in node_writers:
+                    write(value)
+            return largest
+
+        return solve
+
+    def _loop_map(self, due, k: int):
+        """(due, writers, readers, G) of a loop at step k: G(x) sets the loop's due outputs x into the
+        inputs due and reads them back."""
         writers = [[write for multiple, write in self._writers[node] if k % multiple == 0] for node in due]
         readers = [self._readers[node] for node in due]
 
@@ -262,46 +315,7 @@ class CoSimulation:
                     write(value)
             return [read() for read in readers]
 
-        key = id(loop)
-        if key not in self._loop_jacobians:
-            self._loop_jacobians[key] = loop_jacobian.for_loop(self.system, loop.outputs, self.io)
-        jacobian = self._loop_jacobians[key] if len(due) == len(loop.outputs) else None
-        previous = [self._cache.get(node) for node in due]
-        try:
-            if jacobian is not None and None not in previous:
-                # from the previous solution: G there sets nothing the inputs do not hold already (the
-                # writers skip equal values) unless a Gauss-Seidel step passed a newer output on
-                solution = loops.solve(G, previous, sc.loop_tolerance, sc.loop_max_iterations, jacobian=jacobian)
-            else:
-                self.loop_evaluations += 1
-                start = [read() for read in readers]
-                solution = loops.solve(G, start, sc.loop_tolerance, sc.loop_max_iterations)
-        except loops.LoopError as err:
-            names = ", ".join(f"{c}.{o}" for c, o in loop.outputs)
-            raise SimulationError(f"algebraic loop {{{names}}} at t = {sc.start_time + k * sc.step:g} s {err}") \
-                from None
-        largest = 0.0
-        for node, node_writers, value in zip(due, writers, solution):
-            value = float(value)
-            largest = max(largest, _change(self._cache.get(node), value))
-            self._cache[node] = value
-            for write in node_writers:
-                write(value)
-        return largest
-
-    def _step_all(self, k: int, t: float, h: float) -> None:
-        gauss_seidel = self.system.scenario.algorithm == "gauss-seidel"
-        stepped = set()
-        for name in self.system.stepping_order:
-            multiple = self._multiple[name]
-            if k % multiple:
-                continue
-            if gauss_seidel:
-                for src, read, write in self._gauss_seidel_inputs[name]:
-                    if src in stepped:
-                        write(read())
-            self.io[name].step(t, multiple * h)
-            stepped.add(name)
+        return due, writers, readers, G
 
     def _record(self, rows, times, t) -> None:
         cache = self._cache

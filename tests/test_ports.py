@@ -116,3 +116,32 @@ def test_a_refused_input_fails_where_it_is_sent_with_the_fmus_message(fmus):
         assert err.value.function == "fmi2SetReal" and "Tb = -5 is out of range" in str(err.value)
     finally:
         inst.free()
+
+
+def test_a_boolean_output_is_cached_and_read_bare(fmus):
+    """A controller's ``active``: one fmi2GetBoolean while it is stale, none while it is not."""
+    timer = fmi.CallTimer()
+    fmi.time_calls(timer)
+    try:
+        inst = fmus["BangBangABS"].instantiate("abs")
+    finally:
+        fmi.time_calls(None)
+    try:
+        inst.setup(0.0)
+        inst.enter_initialization()
+        inst.set(modulating=True, v=20.0, omega=20.0 / 0.3)
+        inst.exit_initialization()
+        io = InstanceIO(inst, ["Tb_driver"], ["Tb_cmd", "active"], {"Tb_cmd": None, "active": None})
+        timer.calls = 0
+        io.set("Tb_driver", 0.0)
+        assert io.get("active") == 0 and timer.calls == 2  # the staged input sent, then the read
+        assert io.get("active") == 0 and timer.calls == 2
+        io.set("Tb_driver", 500.0)  # the relay's torque (0 at the start) is now below the driver's
+        assert io.get("active") == 1 and timer.calls == 4
+        assert type(io.get("active")) is type(inst.get("active"))  # what FMPy's getBoolean gives: an int
+        timer.calls = 0
+        io.step(0.0, 1e-3)
+        io.get("active"), io.get("active")
+        assert timer.calls == 2  # the step, then one read
+    finally:
+        inst.free()

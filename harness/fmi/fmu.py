@@ -61,6 +61,8 @@ _TIMER: CallTimer | None = None
 _C_SIGNATURES = {  # of the C functions the master calls bare (fmi2Functions.h)
     "fmi2GetReal": [ctypes.c_void_p, ctypes.POINTER(ctypes.c_uint), ctypes.c_size_t, ctypes.POINTER(ctypes.c_double)],
     "fmi2SetReal": [ctypes.c_void_p, ctypes.POINTER(ctypes.c_uint), ctypes.c_size_t, ctypes.POINTER(ctypes.c_double)],
+    "fmi2GetInteger": [ctypes.c_void_p, ctypes.POINTER(ctypes.c_uint), ctypes.c_size_t, ctypes.POINTER(ctypes.c_int)],
+    "fmi2GetBoolean": [ctypes.c_void_p, ctypes.POINTER(ctypes.c_uint), ctypes.c_size_t, ctypes.POINTER(ctypes.c_int)],
     "fmi2DoStep": [ctypes.c_void_p, ctypes.c_double, ctypes.c_double, ctypes.c_int],
     "fmi2GetDirectionalDerivative": [ctypes.c_void_p, ctypes.POINTER(ctypes.c_uint), ctypes.c_size_t,
                                      ctypes.POINTER(ctypes.c_uint), ctypes.c_size_t,

@@ -12,9 +12,11 @@ That per-call cost, not the physics, was most of a step. So, per instance:
   itself). After a step the first read fetches all of them in one ``fmi2GetReal``; later, only the
   one asked for (inside a loop solve, one output changes at a time).
 
-Nothing is approximated: an FMU's outputs at a communication point are functions of its state,
-parameters and inputs, and those are the only events that change them. Other variable types
-(Integer, Boolean, String) go through :class:`~abs_cosim.fmi.fmu.Instance` one by one, uncached.
+Integer and Boolean outputs (a controller's ``active`` flag) are cached the same way, each type
+fetched in one call of its own getter. Nothing is approximated: an FMU's outputs at a communication
+point are functions of its state, parameters and inputs, and those are the only events that change
+them. Strings, and inputs of other types than Real, go through :class:`~abs_cosim.fmi.fmu.Instance`
+one by one, uncached.
 """
 
 from __future__ import annotations
@@ -35,6 +37,21 @@ def _vrs(n: int):
     return ctypes.c_uint * n
 
 
+class _Discrete:
+    """The Integer or Boolean outputs of one instance the master reads: fetched together when stale."""
+
+    #: FMI type -> its getter (values come back as int, as FMPy's getBoolean and getInteger give them)
+    GETTERS = {"Integer": "fmi2GetInteger", "Enumeration": "fmi2GetInteger", "Boolean": "fmi2GetBoolean"}
+
+    def __init__(self, instance, function: str, vrs):
+        self.function = function
+        self.call = instance.c_function(function)
+        self.vrs = _vrs(len(vrs))(*vrs)
+        self.fetched = (ctypes.c_int * len(vrs))()
+        self.values: list = []
+        self.stale = True
+
+
 class InstanceIO:
     """Staged inputs and cached outputs of one instance (see the module docstring).
 
@@ -47,6 +64,10 @@ class InstanceIO:
         variables = instance.fmu.variables
         real_in = [n for n in dict.fromkeys(inputs) if variables[n].type == "Real"]
         real_out = [n for n in dict.fromkeys(outputs) if variables[n].type == "Real"]
+        discrete: dict[str, list] = {}  # getter -> the Integer or Boolean outputs it fetches
+        for n in dict.fromkeys(outputs):
+            if variables[n].type in _Discrete.GETTERS and variables[n].causality != "input":
+                discrete.setdefault(_Discrete.GETTERS[variables[n].type], []).append(n)
         self._in_index = {n: i for i, n in enumerate(real_in)}
         self._in_vr = [variables[n].vr for n in real_in]
         self._out_index = {n: j for j, n in enumerate(real_out)}
@@ -55,6 +76,7 @@ class InstanceIO:
         self._in_vr_one = [_vrs(1)(vr) for vr in self._in_vr]     # the common case: one value
         self._out_vr_one = [_vrs(1)(vr) for vr in self._out_vr]
         self._one_value = _reals(1)()
+        self._batches = {}  # the inputs staged together, in order -> (their vrs, a values array)
         self._out_value = _reals(len(real_out))()
 
         # input index -> the output indices it can change
@@ -64,6 +86,15 @@ class InstanceIO:
             return dependencies.get(output) is None or on in dependencies[output]
 
         self._affects = [tuple(j for j, o in enumerate(real_out) if depends(o, name)) for name in real_in]
+        self._discrete = []
+        self._discrete_index = {}  # output name -> (its group, its index in the group)
+        for function, names in discrete.items():
+            group = _Discrete(instance, function, [variables[n].vr for n in names])
+            self._discrete.append(group)
+            self._discrete_index.update((n, (group, k)) for k, n in enumerate(names))
+        # input index -> the Integer and Boolean groups it can change
+        self._affects_discrete = [tuple(g for g in self._discrete if any(
+            depends(n, name) for n, (group, _) in self._discrete_index.items() if group is g)) for name in real_in]
         self._everything = frozenset(range(len(real_out)))
         self._get = instance.c_function("fmi2GetReal")
         self._set = instance.c_function("fmi2SetReal")
@@ -81,14 +112,18 @@ class InstanceIO:
     def outputs_changed(self) -> None:
         """Every output is stale (parameters set, initialisation left, or a state restored)."""
         self._stale = set(self._everything)
+        for group in self._discrete:
+            group.stale = True
 
     # ---------------------------------------------------------------------------- access
     def reader(self, name: str):
         """A function of no arguments returning variable ``name`` (the master's hot path)."""
         j = self._out_index.get(name)
-        if j is None:
-            return partial(self.get, name)
-        return partial(self._get_at, j)
+        if j is not None:
+            return partial(self._get_at, j)
+        if name in self._discrete_index:
+            return partial(self._get_discrete, *self._discrete_index[name])
+        return partial(self.get, name)
 
     def writer(self, name: str):
         """A function of one argument setting input ``name``."""
@@ -108,6 +143,13 @@ class InstanceIO:
         self._in_value[i] = value
         self._pending[i] = value
         self._stale.update(self._affects[i])
+        for group in self._affects_discrete[i]:
+            group.stale = True
+
+    def _get_discrete(self, group: _Discrete, k: int):
+        if group.stale:
+            self._read_discrete(group)
+        return group.values[k]
 
     def set(self, name: str, value) -> None:
         i = self._in_index.get(name)
@@ -119,10 +161,12 @@ class InstanceIO:
 
     def get(self, name: str):
         j = self._out_index.get(name)
-        if j is None:
-            self.flush()
-            return self.instance.get(name)
-        return self._get_at(j)
+        if j is not None:
+            return self._get_at(j)
+        if name in self._discrete_index:
+            return self._get_discrete(*self._discrete_index[name])
+        self.flush()
+        return self.instance.get(name)
 
     def step(self, t: float, h: float) -> None:
         if self._pending:
@@ -146,9 +190,13 @@ class InstanceIO:
             (i, value), = pending.items()
             vrs, values = self._in_vr_one[i], self._one_value
             values[0] = value
-        else:
-            vrs = _vrs(n)(*[self._in_vr[i] for i in pending])
-            values = _reals(n)(*pending.values())
+        else:  # the same few sets of inputs come together step after step: their arrays are kept
+            key = tuple(pending)
+            batch = self._batches.get(key)
+            if batch is None:
+                batch = self._batches[key] = (_vrs(n)(*[self._in_vr[i] for i in key]), _reals(n)())
+            vrs, values = batch
+            values[:] = list(pending.values())
         self._pending = {}
         status = self._set(self._component, vrs, n, values)
         if status > 1:
@@ -172,3 +220,13 @@ class InstanceIO:
             self.outputs_changed()
             raise self.instance.fail("fmi2GetReal", status)
         self._stale = stale
+
+    def _read_discrete(self, group: _Discrete) -> None:
+        """Fetch a group of Integer or Boolean outputs, in one call."""
+        if self._pending:
+            self.flush()
+        status = group.call(self._component, group.vrs, len(group.vrs), group.fetched)
+        if status > 1:
+            raise self.instance.fail(group.function, status)
+        group.values = list(group.fetched)
+        group.stale = False

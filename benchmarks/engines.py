@@ -134,29 +134,41 @@ def measure(stop_time: float, step: float, repeat: int) -> dict:
                 if libcosim_available():
                     runs.setdefault("libcosim", []).append(e.libcosim())
             out = {"runs": runs, "n_steps": e.n_steps, "stop_time": stop_time, "step": step}
-            out["master_overhead"] = _master_overhead(e)
+            out["master_overhead"] = _master_overhead(e, max(repeat, 5))
             out["ssp_calls"] = _ssp_calls(e)
         finally:
             e.close()
     return out
 
 
-def _master_overhead(e: Engines) -> dict:
-    """Our master's time inside FMU calls (every call timed), for both algorithms."""
+def _master_overhead(e: Engines, repeat: int) -> dict:
+    """Our master's time inside FMU calls (every call timed), for both algorithms: runs with the calls
+    timed interleaved with untimed ones, the median of each; the calls of the median timed run by
+    instance and function."""
     out = {}
     for alg, system in e.systems.items():
         timer = fmi.CallTimer()
         fmi.time_calls(timer)
         try:
-            with CoSimulation(system, e.needed) as m:
-                m.run()
-                timer.seconds, timer.calls = 0.0, 0
-                wall_timed, _ = _timed(m.run)
+            timed = CoSimulation(system, e.needed)
+            timed.run()
         finally:
             fmi.time_calls(None)
-        walls = [e.master(alg)[0] for _ in range(3)]
-        out[alg] = {"inside_fmu_s": timer.seconds, "calls_per_step": timer.calls / e.n_steps,
-                    "wall_s": statistics.median(walls), "wall_timed_s": wall_timed}
+        walls, insides = [], []
+        try:
+            for _ in range(repeat):
+                walls.append(e.master(alg)[0])
+                timer.reset()
+                wall_timed, _ = _timed(timed.run)
+                insides.append((timer.seconds, wall_timed, timer.calls,
+                                {key: tuple(v) for key, v in timer.by_call.items() if v[1]}))
+        finally:
+            timed.close()
+        inside, wall_timed, calls, by_call = sorted(insides, key=lambda r: r[0])[len(insides) // 2]
+        out[alg] = {"inside_fmu_s": inside, "calls_per_step": calls / e.n_steps,
+                    "wall_s": statistics.median(walls), "wall_timed_s": wall_timed,
+                    "by_call": {f"{i} {f}": {"us_per_step": s / e.n_steps * 1e6, "calls_per_step": c / e.n_steps}
+                                for (i, f), (s, c) in by_call.items()}}
     return out
 
 
@@ -229,7 +241,32 @@ def report(m: dict) -> str:
                  f"{sspc['calls_per_step']:.1f} |")
     by = ", ".join(f"{k} {v:.0f}" for k, v in sorted(sspc["by_function"].items()))
     lines += ["", f"simulate_ssp's calls per step: {by}."]
+    lines += ["", where_the_time_goes(oh["gauss-seidel"], n)]
     return "\n".join(lines) + "\n"
+
+
+def where_the_time_goes(o: dict, n_steps: int) -> str:
+    """One Gauss-Seidel step's wall time by instance and FMI call, and the master's own."""
+    fn_names = {"fmi2DoStep": "doStep", "fmi2GetReal": "getReal", "fmi2SetReal": "setReal",
+                "fmi2GetBoolean": "getBoolean", "fmi2GetDirectionalDerivative": "directional derivative"}
+    table: dict[str, dict[str, tuple]] = {}
+    for key, v in o["by_call"].items():
+        instance, function = key.split(" ", 1)
+        if v["calls_per_step"] >= 0.05:  # not set-up and initialisation's calls
+            table.setdefault(instance, {})[fn_names.get(function, function)] = (v["us_per_step"], v["calls_per_step"])
+    functions = [f for f in fn_names.values() if any(f in row for row in table.values())]
+    per_step = o["wall_s"] / n_steps * 1e6
+    lines = [f"Where one Gauss-Seidel step's {per_step:.0f} µs go (the median timed run: µs a step inside each "
+             "instance's calls, and calls a step):", "",
+             "| instance | " + " | ".join(functions) + " | all its calls |", "|---|" + "---|" * (len(functions) + 1)]
+    for instance in sorted(table, key=lambda i: -sum(t for t, _ in table[i].values())):
+        row = table[instance]
+        cells = [f"{row[f][0]:.1f} ({row[f][1]:.2g})" if f in row else "—" for f in functions]
+        lines.append(f"| {instance} | " + " | ".join(cells) + f" | {sum(t for t, _ in row.values()):.1f} |")
+    inside = o["inside_fmu_s"] / n_steps * 1e6
+    lines.append(f"| **the master's own** (wall − inside calls) | " + " | ".join("" for _ in functions)
+                 + f" | {per_step - inside:.1f} |")
+    return "\n".join(lines)
 
 
 def main(argv=None) -> int:

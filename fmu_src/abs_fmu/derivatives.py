@@ -66,8 +66,7 @@ def partial_values(slave, vrs) -> list[float]:
     from the slave's cache rather than being computed again."""
     model = slave._built_model()
     x, d = slave.current_state(model)
-    outputs = {name: slave.output_value(model, name) for name in slave._partial_outputs}
-    partials = model.partials(slave._time, x, slave.inputs(), d, outputs)
+    partials = model.partials(slave._time, x, slave.inputs(), d, _outputs(slave, model))
     values = []
     for vr in vrs:
         try:
@@ -81,6 +80,17 @@ def partial_values(slave, vrs) -> list[float]:
             slave._error(f"fmi2GetDirectionalDerivative: no partial for value reference {vr} ({what})")
             values.append(math.nan)
     return values
+
+
+def _outputs(slave, model) -> dict:
+    """The Real outputs by name, from the slave's read cache (filled if empty: once per change of
+    inputs or state, as a read of the outputs fills it); computed afresh only where a non-finite
+    value kept one out of the cache."""
+    real = (slave._cache or slave._fill_cache())[0]
+    try:
+        return {name: real[vr] for vr, name in slave._ports.real_out if name in slave._partial_outputs}
+    except KeyError:
+        return slave.output_values(model)
 
 
 def _pair(slave, vr: int) -> tuple[str, str]:

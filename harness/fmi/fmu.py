@@ -37,22 +37,33 @@ class CallTimer:
     """Wall time spent inside FMI calls (benchmarks: the master's overhead is the rest).
 
     Install one with :func:`time_calls` before instances are made; every FMI call of those
-    instances then adds its duration to ``seconds`` and counts itself in ``calls``.
+    instances then adds its duration to ``seconds`` and counts itself in ``calls``, and both to
+    ``by_call[(instance name, function)]``.
     """
 
     def __init__(self):
         self.seconds, self.calls = 0.0, 0
+        self.by_call: dict[tuple[str, str], list] = {}  # (instance, FMI function) -> [seconds, calls]
 
-    def wrap(self, function):
+    def reset(self) -> None:
+        self.seconds, self.calls = 0.0, 0
+        for totals in self.by_call.values():
+            totals[:] = [0.0, 0]
+
+    def wrap(self, function, instance: str = "", name: str = ""):
         clock = time.perf_counter
+        totals = self.by_call.setdefault((instance, name), [0.0, 0])
 
         def timed(*args):
             start = clock()
             try:
                 return function(*args)
             finally:
-                self.seconds += clock() - start
+                spent = clock() - start
+                self.seconds += spent
                 self.calls += 1
+                totals[0] += spent
+                totals[1] += 1
         return timed
 
 
@@ -178,7 +189,7 @@ class Instance:
         else:
             function = getattr(self._slave.dll, name)
             function.argtypes, function.restype = _C_SIGNATURES[name], ctypes.c_int
-        return self._timer.wrap(function) if self._timer is not None else function
+        return self._timer.wrap(function, self.name, name) if self._timer is not None else function
 
     @property
     def component(self):
@@ -193,7 +204,7 @@ class Instance:
         before = len(self.messages)
         call = getattr(self._slave, function)
         if self._timer is not None:
-            call = self._timer.wrap(call)
+            call = self._timer.wrap(call, self.name, function)
         try:
             return call(*args)
         except FMICallException as err:

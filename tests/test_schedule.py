@@ -86,6 +86,8 @@ def test_at_one_rate_a_step_is_the_components_steps_in_order_then_straight_line_
     advance, propagate = m._schedule.source.split("def propagate(k):")
     steps = [line.strip() for line in advance.splitlines() if line.strip().startswith("step_")]
     assert steps == [f"step_{name}(t, h)" for name in m.system.stepping_order]
-    # Gauss-Seidel: the tire, stepping after the car, first takes the car's new speed
-    assert advance.index("set_tire_v(get_car_v())") < advance.index("step_tire(t, h)")
+    # Gauss-Seidel: the tire, stepping after the car, first takes the car's new speed (output 0 of the
+    # car's cached outputs, into input 0 of the tire's, sent only if it changed)
+    assert advance.index("g = (car_out[0] if 0 not in car_stale else car_fetch(0))\n"
+                         "    if tire_in[0] != g: tire_set(0, g)\n") < advance.index("step_tire(t, h)")
     assert "for " not in propagate and "solve_loop(k, False)" in propagate

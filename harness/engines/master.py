@@ -134,11 +134,13 @@ class CoSimulation:
         self._writers = {}   # (component, output) -> [(destination's step multiple, (value) -> None)]
         self._gauss_seidel_inputs = {name: [] for name in system.components}  # [(source, read, write)]
         self._labels = {}  # id(reader or writer) -> its name in the schedule
+        self._write_targets = {}  # id(writer) -> (component, input)
         for c in system.connections:
             node = (c.src, c.output)
             read = self._readers.setdefault(node, self.io[c.src].reader(c.output))
             write = self.io[c.dst].writer(c.input)
             self._labels[id(write)] = f"set_{c.dst}_{c.input}"
+            self._write_targets[id(write)] = (c.dst, c.input)
             self._writers.setdefault(node, []).append((self._multiple[c.dst], write))
             self._gauss_seidel_inputs[c.dst].append((c.src, read, write))
         for node in columns:

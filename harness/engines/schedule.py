@@ -69,28 +69,57 @@ def build(master) -> Schedule:
     labels = master._labels  # id(reader or writer) -> what it does, e.g. get_car_v, set_tire_v
     gauss_seidel = system.scenario.algorithm == "gauss-seidel"
 
+    def read(node, reader) -> str:
+        """An expression for the value of output ``node``: the cache's test written out where the
+        instance's InstanceIO allows it (``inline_read``), else a call of its reader."""
+        parts = master.io[node[0]].inline_read(node[1])
+        if parts is None:
+            return f"{out.name(labels[id(reader)], reader)}()"
+        stale, values, fetch, j = parts
+        comp = node[0]
+        return (f"({out.name(f'{comp}_out', values)}[{j}] if {j} not in {out.name(f'{comp}_stale', stale)} "
+                f"else {out.name(f'{comp}_fetch', fetch)}({j}))")
+
+    def write(writer, var: str) -> str:
+        """A statement setting the input ``writer`` sets to the local ``var``: skipped where the input
+        holds that value already (``inline_write``), else a call of the writer."""
+        dst, name = master._write_targets[id(writer)]
+        parts = master.io[dst].inline_write(name)
+        if parts is None:
+            return f"{out.name(labels[id(writer)], writer)}({var})"
+        held, set_at, i = parts
+        return f"if {out.name(f'{dst}_in', held)}[{i}] != {var}: {out.name(f'{dst}_set', set_at)}({i}, {var})"
+
+    def emit_if(depth: int, condition: str | None, lines: list[str]) -> None:
+        if condition is None:
+            for line in lines:
+                out.emit(depth, line)
+        else:
+            out.emit(depth, f"if {condition}:")
+            for line in lines:
+                out.emit(depth + 1, line)
+
     # ------------------------------------------------------------------ advance(k, t, h)
     out.emit(0, "def advance(k, t, h):")
     stepped: dict[str, int] = {}  # component stepped before in this step -> its multiple
     for comp in system.stepping_order:
         m = multiple[comp]
-        depth = 1
         due = _due("k", m)
-        if due:
-            out.emit(1, f"if {due}:")
-            depth = 2
+        lines = []
         if gauss_seidel:
-            for src, read, write in master._gauss_seidel_inputs[comp]:
+            for src, reader, writer in master._gauss_seidel_inputs[comp]:
                 if src not in stepped:
                     continue
+                node = next(n for n, r in master._readers.items() if r is reader)
                 src_due = _due("k", stepped[src])
-                line = f"{out.name(labels[id(write)], write)}({out.name(labels[id(read)], read)}())"
+                passing = [f"g = {read(node, reader)}", write(writer, "g")]
                 if src_due and src_due != due:
-                    out.emit(depth, f"if {src_due}: {line}")
+                    lines += [f"if {src_due}:"] + ["    " + line for line in passing]
                 else:
-                    out.emit(depth, line)
+                    lines += passing
         step = out.name(f"step_{comp}", master.io[comp].step)
-        out.emit(depth, f"{step}(t, h)" if m == 1 else f"{step}(t, {m} * h)")
+        lines.append(f"{step}(t, h)" if m == 1 else f"{step}(t, {m} * h)")
+        emit_if(1, due, lines)
         stepped[comp] = m
     out.emit(1, "return None")
 
@@ -101,22 +130,17 @@ def build(master) -> Schedule:
     cache = out.name("cache", master._cache)
 
     def pass_on(node, var: str) -> None:
-        m = multiple[node[0]]
-        read = out.name(labels[id(master._readers[node])], master._readers[node])
-        due = _due("k", m)
+        due = _due("k", multiple[node[0]])
+        expression = read(node, master._readers[node])
         if due is None:
-            out.emit(1, f"{var} = {read}()")
+            out.emit(1, f"{var} = {expression}")
         else:  # held between its steps: the value is kept in the master's cache
-            out.emit(1, f"if {due}:")
-            out.emit(2, f"{var} = {read}()")
             key = out.name(f"{node[0]}_{node[1]}", node)
-            out.emit(2, f"{cache}[{key}] = {var}")
+            emit_if(1, due, [f"{var} = {expression}", f"{cache}[{key}] = {var}"])
             out.emit(1, "else:")
             out.emit(2, f"{var} = {cache}[{key}]")
-        for dst_multiple, write in master._writers[node]:
-            dst_due = _due("k", dst_multiple)
-            line = f"{out.name(labels[id(write)], write)}({var})"
-            out.emit(1, f"if {dst_due}: {line}" if dst_due else line)
+        for dst_multiple, writer in master._writers[node]:
+            emit_if(1, _due("k", dst_multiple), [write(writer, var)])
 
     for item in system.propagation:
         if isinstance(item, LoopGroup):
@@ -130,9 +154,7 @@ def build(master) -> Schedule:
             var = value[item] = f"v{len(value)}"
             pass_on(item, var)
 
-    columns = []
-    for node, read in master._recorders:
-        columns.append(value[node] if node in value else f"{out.name(labels[id(read)], read)}()")
+    columns = [value[node] if node in value else read(node, reader) for node, reader in master._recorders]
     out.emit(1, f"return ({', '.join(columns)}{',' if len(columns) == 1 else ''})")
 
     source = "\n".join(out.lines) + "\n"

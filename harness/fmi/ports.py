@@ -100,18 +100,21 @@ class InstanceIO:
         self._set = instance.c_function("fmi2SetReal")
         self._do_step = instance.c_function("fmi2DoStep")
         self._component = instance.component
+        self._in_value: list = [None] * len(self._in_vr)  # changed in place only: the schedule holds them
+        self._stale: set = set(self._everything)
+        self._inline = (self._fetch, self._set_at)  # one bound method each, for the schedule's names
         self.forget()
 
     # ------------------------------------------------------------------ state of the cache
     def forget(self) -> None:
         """After instantiation or fmi2Reset: inputs hold unknown values, every output is stale."""
-        self._in_value = [None] * len(self._in_vr)
+        self._in_value[:] = [None] * len(self._in_vr)
         self._pending: dict[int, float] = {}
         self.outputs_changed()
 
     def outputs_changed(self) -> None:
         """Every output is stale (parameters set, initialisation left, or a state restored)."""
-        self._stale = set(self._everything)
+        self._stale.update(self._everything)
         for group in self._discrete:
             group.stale = True
 
@@ -200,26 +203,49 @@ class InstanceIO:
         self._pending = {}
         status = self._set(self._component, vrs, n, values)
         if status > 1:
-            self._in_value = [None] * len(self._in_vr)  # what the FMU kept is unknown now
+            self._in_value[:] = [None] * len(self._in_vr)  # what the FMU kept is unknown now
             raise self.instance.fail("fmi2SetReal", status)
 
     def _read(self, j: int) -> None:
         """Fetch output ``j``; after a step (every output stale) fetch them all, in one call."""
         if self._pending:
             self.flush()
-        if len(self._stale) == len(self._out_vr):
+        stale = self._stale
+        if len(stale) == len(self._out_vr):
             status = self._get(self._component, self._all_out_vr, len(self._out_vr), self._out_value)
-            stale = set()
+            if status <= 1:
+                stale.clear()
         else:
             values = self._one_value
             status = self._get(self._component, self._out_vr_one[j], 1, values)
             self._out_value[j] = values[0]
-            stale = self._stale
             stale.discard(j)
         if status > 1:
             self.outputs_changed()
             raise self.instance.fail("fmi2GetReal", status)
-        self._stale = stale
+
+    def _fetch(self, j: int) -> float:
+        """Output ``j``, read from the FMU (the schedule calls this where it found ``j`` stale)."""
+        self._read(j)
+        return self._out_value[j]
+
+    # ------------------------------------------------------------- for the generated schedule
+    def inline_read(self, name: str):
+        """(stale, values, fetch, j) for reading Real output ``name`` in line, as ``_get_at`` does:
+        ``values[j] if j not in stale else fetch(j)``; None if this class reads another way (a subclass
+        with its own ``reader``) or ``name`` is not a cached Real output."""
+        j = self._out_index.get(name)
+        if j is None or type(self).reader is not InstanceIO.reader or type(self)._get_at is not InstanceIO._get_at:
+            return None
+        return self._stale, self._out_value, self._inline[0], j
+
+    def inline_write(self, name: str):
+        """(held, set_at, i) for setting Real input ``name`` in line, as ``_set_at`` does:
+        ``if held[i] != value: set_at(i, value)``; None as for ``inline_read``."""
+        i = self._in_index.get(name)
+        if i is None or type(self).writer is not InstanceIO.writer or type(self)._set_at is not InstanceIO._set_at:
+            return None
+        return self._in_value, self._inline[1], i
 
     def _read_discrete(self, group: _Discrete) -> None:
         """Fetch a group of Integer or Boolean outputs, in one call."""

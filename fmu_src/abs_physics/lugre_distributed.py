@@ -145,8 +145,13 @@ def mean_deflection(field, grid: PatchGrid) -> float:
 
 def mu(field, v_r, theta, p: LuGreParams, grid: PatchGrid) -> float:
     """Normalised force F/F_z = sum_j w_j (sigma0 dz_j + sigma1 (v_r - a dz_j)) + sigma2 v_r."""
+    return mu_of_mean(mean_deflection(field, grid), v_r, theta, p)
+
+
+def mu_of_mean(zbar: float, v_r, theta, p: LuGreParams) -> float:
+    """``mu`` from the field's load-weighted mean deflection zbar: the sum is linear in dz_j, so
+    F/F_z = (sigma0 - sigma1 a) zbar + sigma1 v_r + sigma2 v_r."""
     a = float(bristle_decay_rate(v_r, theta, p))
-    zbar = mean_deflection(field, grid)
     return (p.sigma0 - p.sigma1 * a) * zbar + p.sigma1 * v_r + viscous(v_r, theta, p)
 
 
@@ -192,6 +197,10 @@ class LuGreDistributedTire(Tire):
 
     def mean_z(self, x):
         return mean_deflection(x, self.grid)
+
+    def outputs(self, t, x, u, d=None):
+        zbar = mean_deflection(x, self.grid)  # once: mu and z both read it
+        return self.outputs_from(u, mu_of_mean(zbar, self.v_r(u), u["theta"], self.lugre), zbar)
 
     def partials(self, t, x, u, d=None, outputs=None):
         """The outputs' slopes in the inputs with the field held: mu reads it only through its mean

@@ -83,8 +83,11 @@ class Tire(Model):
         return 0.0
 
     def outputs(self, t, x, u, d=None):
-        mu = float(self.mu(x, u))
-        return {"Fx": mu * u["Fz"], "mu": mu, "kappa": self.kappa(u), "z": self.mean_z(x)}
+        return self.outputs_from(u, float(self.mu(x, u)), self.mean_z(x))
+
+    def outputs_from(self, u, mu: float, z: float) -> dict:
+        """The outputs of normalised force mu and mean deflection z at inputs u."""
+        return {"Fx": mu * u["Fz"], "mu": mu, "kappa": self.kappa(u), "z": z}
 
     def bristle_partials(self, x, u, outputs=None) -> dict:
         """``partials`` of a tire whose mu is eq. 3.2.1's with the mean bristle deflection z held (the LuGre

@@ -184,3 +184,47 @@ def test_the_loop_takes_newton_steps_with_the_derivatives_and_differences_withou
         assert newton.metrics[key] == pytest.approx(differenced.metrics[key], rel=1e-9), key
     for name, values in newton.signals.items():  # both solve the loop to 1e-12: the runs agree far below 1e-9
         np.testing.assert_allclose(values, differenced.signals[name], rtol=1e-9, atol=1e-9, err_msg=name)
+
+
+def _derivative_calls_per_step(scenario: str) -> tuple[float, int]:
+    from abs_cosim.engines.master import CoSimulation
+    from abs_cosim.fmi import fmu as fmi
+    from abs_cosim.system.assembly import build_system
+
+    timer = fmi.CallTimer()
+    fmi.time_calls(timer)
+    system = build_system(load(scenario))
+    try:
+        with CoSimulation(system) as master:
+            result = master.run()
+            calls = sum(c for (_, f), (_, c) in timer.by_call.items() if f == "fmi2GetDirectionalDerivative")
+    finally:
+        fmi.time_calls(None)
+        system.close()
+    return calls / (len(result.time) - 1), master.loop_evaluations
+
+
+def test_a_loop_cut_by_the_model_costs_no_derivative_calls_after_the_first(built_fmus):
+    """thesis-smc's Ch. V car has no load transfer: dFz/dFx = 0, so the loop is one only by the car's
+    declared dependencies. The master asks the FMUs once, sees the loop cut (LoopJacobian.cut), and from
+    then on takes its Newton step with that Jacobian; panic-dry's load transfer needs both calls a step."""
+    cut, _ = _derivative_calls_per_step("thesis-smc")
+    coupled, _ = _derivative_calls_per_step("panic-dry")
+    assert cut < 0.01 and coupled == pytest.approx(2.0, abs=0.01), (cut, coupled)
+
+
+def test_the_cut_test_is_nilpotency():
+    from abs_cosim.engines.loop_jacobian import LoopJacobian
+
+    j = LoopJacobian([("car", "Fz"), ("tire", "Fx")], [])
+    assert j.cut() is None  # nothing known yet
+    for last, cut in [([[0.0, 0.0], [0.8, 0.0]], True), ([[0.0, -0.36], [0.0, 0.0]], True),
+                      ([[0.0, -0.36], [0.8, 0.0]], False), ([[0.0, 0.0], [0.0, 0.0]], True),
+                      ([[0.1, 0.0], [0.0, 0.0]], False)]:
+        j.last = last
+        assert (j.cut() is not None) is cut, last
+    three = LoopJacobian([("a", "y"), ("b", "y"), ("c", "y")], [])
+    three.last = [[0.0, 1.0, 0.0], [0.0, 0.0, 2.0], [0.0, 0.0, 0.0]]  # a chain a <- b <- c: cut
+    assert three.cut() is not None
+    three.last = [[0.0, 1.0, 0.0], [0.0, 0.0, 2.0], [3.0, 0.0, 0.0]]  # a ring: not cut
+    assert three.cut() is None

@@ -91,3 +91,13 @@ def test_at_one_rate_a_step_is_the_components_steps_in_order_then_straight_line_
     assert advance.index("g = (car_out[0] if 0 not in car_stale else car_fetch(0))\n"
                          "    if tire_in[0] != g: tire_set(0, g)\n") < advance.index("step_tire(t, h)")
     assert "for " not in propagate and "solve_loop(k, False)" in propagate
+
+
+def test_any_component_name_makes_a_valid_distinct_python_name():
+    """Component names come from the scenario file (a quoted TOML key can be anything)."""
+    out = schedule._Writer()
+    objects = [object() for _ in range(6)]
+    names = [out.name(label, obj) for label, obj in zip(
+        ["step_front left", "1st_out", "if", "step_front-left", "get_car_v", "get_car_v"], objects)]
+    assert all(n.isidentifier() for n in names) and len(set(names)) == 6, names
+    assert out.name("anything", objects[0]) == names[0]  # the same object keeps its name

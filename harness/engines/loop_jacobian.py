@@ -28,6 +28,7 @@ class LoopJacobian:
         self.n = len(nodes)
         # [(flush, call, component, unknown vrs, how many, [(input vr, j)], [row i], fail, result array)]
         self._parts = [part + ((ctypes.c_double * part[4])(),) for part in parts]
+        self.last = None  # the Jacobian the last call gave (``cut``)
 
     def __call__(self) -> list[list[float]]:
         n = self.n
@@ -40,7 +41,29 @@ class LoopJacobian:
                     raise fail("fmi2GetDirectionalDerivative", status)
                 for row, value in zip(rows, out):
                     jacobian[row][j] += value
+        self.last = [row[:] for row in jacobian]
         return jacobian
+
+    def cut(self) -> list[list[float]] | None:
+        """The last Jacobian if the loop was cut there, else None.
+
+        Cut: no output fed back on itself, dG/dx nilpotent (for two outputs dFz/dFx dFx/dFz = 0: a car
+        without load transfer, a wheel off the ground). Such a loop is solved by passing its outputs on
+        in order, and a Newton step with a Jacobian of that pattern does so whatever its other entries'
+        present values; so the master takes its first step with this one and asks the FMUs again only
+        if that step does not converge (the convergence test decides, as for every step). A loop that
+        is one only by its declared dependencies then costs no derivative calls. The master forgets it
+        at the start of a run, so that every run computes the same."""
+        j = self.last
+        if j is None:
+            return None
+        if self.n == 2:  # J^2 = tr(J) J - det(J) I (Cayley-Hamilton): zero where both are
+            return j if j[0][0] + j[1][1] == 0.0 and j[0][0] * j[1][1] - j[0][1] * j[1][0] == 0.0 else None
+        power = j
+        for _ in range(self.n - 1):
+            power = [[sum(power[r][m] * j[m][c] for m in range(self.n)) for c in range(self.n)]
+                     for r in range(self.n)]
+        return j if all(v == 0.0 for row in power for v in row) else None
 
 
 _ONE = (ctypes.c_double * 1)(1.0)

@@ -82,17 +82,19 @@ def _linear_solve_2(a00, a01, a10, a11, b0, b1) -> list[float]:
 
 
 def solve(G: Callable[[list], list], x0, tol: float = 1e-12, max_iterations: int = 50, *,
-          jacobian: Callable[[], list] | None = None, g0=None) -> list[float]:
+          jacobian: Callable[[], list] | None = None, g0=None, guess=None) -> list[float]:
     """The fixed point of G near x0 (sequences of floats); LoopError (with the last residual) if it
     is not found.
 
     jacobian : dG/dx (rows) at the x G was last called with (or x0, with ``g0``); None: forward
                differences of G
-    g0       : G(x0) if the caller knows it (an evaluation saved)"""
+    g0       : G(x0) if the caller knows it (an evaluation saved)
+    guess    : with ``jacobian``, a dG/dx to take the first Newton step with instead of calling it (the
+               convergence test decides as for any step; ``LoopJacobian.cut``)"""
     x = [float(v) for v in x0]
     n = len(x)
     if jacobian is not None:
-        return _newton(G, x, list(G(x)) if g0 is None else list(g0), tol, max_iterations, jacobian)
+        return _newton(G, x, list(G(x)) if g0 is None else list(g0), tol, max_iterations, jacobian, guess)
     g = list(G(x))
     for _ in range(max_iterations):
         if _converged(x, g, tol):
@@ -111,13 +113,13 @@ def solve(G: Callable[[list], list], x0, tol: float = 1e-12, max_iterations: int
     return _last(x, g, tol, max_iterations)
 
 
-def _newton(G, x, g, tol, max_iterations, jacobian) -> list[float]:
+def _newton(G, x, g, tol, max_iterations, jacobian, guess=None) -> list[float]:
     """Newton on F(x) = G(x) - x with the FMUs' dG/dx (``solve``)."""
-    for _ in range(max_iterations):
+    for iteration in range(max_iterations):
         if _converged(x, g, tol):
             return g
         residual = [gi - xi for xi, gi in zip(x, g)]
-        a = jacobian()
+        a = [row[:] for row in guess] if guess is not None and iteration == 0 else jacobian()
         for i in range(len(x)):
             a[i][i] -= 1.0
         x = _newton_update(x, g, a, residual)

@@ -28,7 +28,9 @@ connection at 0 instead.
 Stepping. Jacobi: every component due steps from the values of t_k. Gauss-
 Seidel: components step one after another in ``system.stepping_order`` (a
 component that reads another's states steps after it) and each first takes the
-newest outputs of the components that stepped before it.
+newest outputs of the components that stepped before it. A step is written out
+once, when the inputs and outputs are made, as straight-line code
+(``schedule``); initialisation interprets the same tables.
 
 Errors. Any failed FMI call stops the run: SimulationError names the instance,
 the FMI function and status, the time and the FMU's message, and carries what
@@ -213,6 +215,8 @@ class CoSimulation:
                 inst.set(**params[name])
             self.io[name].outputs_changed()
         self._cache.clear()
+        for solver in self._loop_solvers.values():
+            solver.forget()  # what a previous run's loops learnt (LoopJacobian.cut)
         for iteration in range(1, sc.init_max_iterations + 1):
             change = self._propagate(0)
             if change <= sc.init_tolerance:
@@ -283,7 +287,8 @@ class CoSimulation:
                 if jacobian is not None and len(due) == len(nodes) and None not in previous:
                     # from the previous solution: G there sets nothing the inputs do not hold already (the
                     # writers skip equal values) unless a Gauss-Seidel step passed a newer output on
-                    solution = loops.solve(G, previous, sc.loop_tolerance, sc.loop_max_iterations, jacobian=jacobian)
+                    solution = loops.solve(G, previous, sc.loop_tolerance, sc.loop_max_iterations,
+                                           jacobian=jacobian, guess=jacobian.cut())
                 else:
                     self.loop_evaluations += 1
                     start = [read() for read in readers]
@@ -302,6 +307,11 @@ class CoSimulation:
                     write(value)
             return largest
 
+        def forget() -> None:
+            if jacobian is not None:
+                jacobian.last = None
+
+        solve.forget = forget
         return solve
 
     def _loop_map(self, due, k: int):

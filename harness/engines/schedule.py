@@ -19,6 +19,7 @@ reading and for tests.
 
 from __future__ import annotations
 
+import keyword
 import re
 from dataclasses import dataclass
 from typing import Callable
@@ -46,6 +47,8 @@ class _Writer:
         key = id(obj)
         if key not in self._ids:
             name = base = re.sub(r"\W", "_", label)
+            if not name.isidentifier() or keyword.iskeyword(name):  # a component named "1st" or "if"
+                name = base = "_" + name
             while name in self.names:
                 name = f"{base}_{len(self.names)}"
             self._ids[key] = name

@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import math
 
-from .total import make_total
+from .total import TOTAL, report_safely
 
 #: the first hidden value reference: above any real one (pythonfmu numbers variables 0, 1, ...)
 PARTIALS_BASE = 1 << 30
@@ -47,17 +47,29 @@ def install(cls, physics) -> None:
     setattr(cls, PROVIDES, provides(physics))
     if not provides(physics) or "get_real" in cls.__dict__:
         return
-    plain = cls.get_real
+    plain = cls.get_real  # AbsSlave's fast getter: total itself (it falls back on the full way)
     cls._partial_pairs = None  # hidden vr -> (output, input), the same for every instance (``_pair``)
     cls._partial_outputs = tuple(v.name for v in cls.VARIABLES if v.kind == "output")
+    failed = TOTAL["get_real"][1]  # what a failed fmi2GetReal gives: one NaN per reference
 
-    def get_real(self, vrs):
-        if vrs and vrs[0] >= PARTIALS_BASE:  # the shim asks only for partials in such a call
+    def get_real(self, *args):
+        # total, as every method pythonfmu calls, without make_total's wrapper on the hot path: the plain
+        # getter is total itself, and so is the partials' branch
+        try:  # the shim asks only for partials in such a call; a broken instance's getter refuses it
+            partials = len(args) == 1 and args[0][0] >= PARTIALS_BASE and not self.__dict__.get("_broken")
+        except BaseException:  # no references, or not a sequence of them: the getter says what is wrong
+            partials = False
+        if not partials:
+            return plain(self, *args)
+        vrs = args[0]
+        try:
             return partial_values(self, vrs)
-        return plain(self, vrs)
+        except BaseException as err:
+            report_safely(self, "fmi2GetDirectionalDerivative", err)
+            return failed(self, vrs)
 
+    get_real.__total__ = True
     cls.get_real = get_real
-    make_total(cls)  # as every method pythonfmu calls: it never raises
 
 
 def partial_values(slave, vrs) -> list[float]:

@@ -26,6 +26,9 @@ GOAL_OVERHEAD = 0.25            # wall time outside FMU calls at most 25 % of th
 GOAL_EFFICIENCY = 0.85          # parallel efficiency on 2 workers
 GOAL_MEMORY_CASES = 1000        # flat memory over 1000 cases ...
 GOAL_MEMORY_GROWTH = 1.0        # ... read as: at most 1 MiB per 100 cases per worker after warm-up
+# the goals issue 12 added
+GOAL_PANIC_DRY_US = 100.0       # panic-dry stepping at most 100 µs a step (our master, Gauss-Seidel)
+GOAL_THESIS_SMC_US = 40.0       # thesis-smc (4 FMUs, lumped tire) at most 40 µs a step
 
 
 def number(cell: str) -> float:
@@ -52,11 +55,13 @@ def engines(page: Path) -> dict | None:
         return None
     ours, ssp, lib = row(t[0], "our master, Gauss-Seidel (warm"), row(t[0], "fmpy.ssp"), row(t[0], "libcosim")
     over = row(t[1], "ours, gauss-seidel")
+    jacobi = row(t[1], "ours, jacobi")
     step = "wall, stepping only [s]"
     m = {"ours_s": number(ours[step]), "ours_us": number(ours["per step [µs]"]),
          "ssp_s": number(ssp[step]), "ssp_us": number(ssp["per step [µs]"]),
          "overhead": number(over["overhead / inside FMU"]) / 100, "inside_s": number(over["inside FMU calls [s]"]),
-         "calls": number(over["FMI calls per step"])}
+         "calls": number(over["FMI calls per step"]),
+         "overhead_jacobi": number(jacobi["overhead / inside FMU"]) / 100 if jacobi else None}
     if lib is not None:
         m.update(lib_s=number(lib[step]), lib_us=number(lib["per step [µs]"]))
     return m
@@ -77,7 +82,15 @@ def sweeps(page: Path) -> dict | None:
             "warm": [number(w["after warm-up"]) for w in workers], "last": [number(w["last"]) for w in workers]}
 
 
-def goals(e: dict | None, s: dict | None) -> str:
+def thesis_smc_us(page: Path) -> float | None:
+    """thesis-smc's µs a step with the FMUs' derivatives, from the loop-evaluations table."""
+    t = tables(page, "loop-evaluations", 1)
+    found = [r for r in t[0] if r["scenario"] == "thesis-smc" and r["the loop's Jacobian"] == "directional derivatives"] \
+        if t else []
+    return number(found[0]["µs a step (calls timed)"]) if found else None
+
+
+def goals(e: dict | None, s: dict | None, page: Path) -> str:
     lines = ["| goal | measured in this run | |", "|---|---|---|"]
     if e is None:
         lines.append("| our master vs `simulate_ssp`, libcosim; its overhead | not measured (no engines table) | — |")
@@ -93,10 +106,23 @@ def goals(e: dict | None, s: dict | None) -> str:
                          + verdict(speed >= GOAL_SPEED_VS_LIBCOSIM, f"{1 - speed:.0%} slower") + " |")
         else:
             lines.append("| not slower than libcosim | not measured (libcosim not installed) | — |")
-        lines.append(f"| master overhead ≤ {GOAL_OVERHEAD:.0%} of the time inside FMU calls | {e['overhead']:.0%} "
-                     f"({e['calls']:.1f} FMI calls a step) | "
-                     + verdict(e["overhead"] <= GOAL_OVERHEAD, f"by {100 * (e['overhead'] - GOAL_OVERHEAD):.0f} points")
+        worst = max(e["overhead"], e["overhead_jacobi"] or 0.0)
+        jacobi = f", Jacobi {e['overhead_jacobi']:.0%}" if e["overhead_jacobi"] is not None else ""
+        lines.append(f"| master overhead ≤ {GOAL_OVERHEAD:.0%} of the time inside FMU calls | Gauss-Seidel "
+                     f"{e['overhead']:.0%}{jacobi} ({e['calls']:.1f} FMI calls a step) | "
+                     + verdict(worst <= GOAL_OVERHEAD, f"by {100 * (worst - GOAL_OVERHEAD):.0f} points") + " |")
+        lines.append(f"| panic-dry stepping ≤ {GOAL_PANIC_DRY_US:g} µs a step (issue 12) | {e['ours_us']:.0f} µs "
+                     "(our master, Gauss-Seidel) | "
+                     + verdict(e["ours_us"] <= GOAL_PANIC_DRY_US, f"by a factor {e['ours_us'] / GOAL_PANIC_DRY_US:.1f}")
                      + " |")
+    smc = thesis_smc_us(page)
+    if smc is None:
+        lines.append(f"| thesis-smc ≤ {GOAL_THESIS_SMC_US:g} µs a step (issue 12) | not measured (no loop-evaluations "
+                     "table) | — |")
+    else:
+        lines.append(f"| thesis-smc ≤ {GOAL_THESIS_SMC_US:g} µs a step (issue 12) | {smc:.0f} µs (every FMI call timed: "
+                     "a little above the untimed cost) | "
+                     + verdict(smc <= GOAL_THESIS_SMC_US, f"by a factor {smc / GOAL_THESIS_SMC_US:.1f}") + " |")
     if s is None:
         lines.append("| parallel efficiency; flat memory | not measured (no sweep-scaling tables) | — |")
     else:
@@ -194,7 +220,7 @@ def main(argv=None) -> int:
     docs = parser.parse_args(argv).docs
     page = docs / PAGE
     e, s = engines(page), sweeps(page)
-    for name, body in (("goals", goals(e, s)), ("engines-summary", engines_summary(e)),
+    for name, body in (("goals", goals(e, s, page)), ("engines-summary", engines_summary(e)),
                        ("sweep-scaling-summary", sweeps_summary(s)), ("cost-growth-summary", cost_summary(page)),
                        ("step-accuracy-summary", accuracy_summary(page, "step-accuracy")),
                        ("closed-loop-accuracy-summary", accuracy_summary(page, "closed-loop-accuracy"))):

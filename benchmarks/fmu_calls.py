@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Cost of one FMI call of every FMU, as a bare ctypes host sees it (run on demand; issue 12 item 7).
 
-For every FMU in dist/ (and a trivial pythonfmu FMU, the floor): its binary loaded with ctypes, one
+For every FMU in dist/ (and two trivial pythonfmu FMUs, the floors: one port each way, and four inputs
+and five outputs, the widest of ours): its binary loaded with ctypes, one
 instance made through fmi2Instantiate with C callbacks, set up and initialised, then ``--calls`` (default
 20 000) rounds of, interleaved,
 
@@ -17,7 +18,10 @@ subtracted.
 
 The floor: a pythonfmu slave with one Real input, one Real output (the input) and a doStep that returns
 True, built in a temporary folder with pythonfmu's own builder and binary (no shim): what any pythonfmu
-FMU costs per call before its model does anything.
+FMU costs per call before its model does anything; the wide floor the same with four Real inputs and
+five outputs (pythonfmu's cost grows with the values a call carries). Issue 12's targets (≤ 2.5 µs a get
+or set, ≤ 3 µs a step) were set where the floor took 1.6, 1.4 and 1.0 µs; the last column reads them as
+those multiples of the floor measured in the same run.
 
 Each FMU is measured in a process of its own (``--child``). With ``--compare DIR`` the same FMUs built from
 other sources (``DIR/<model>.fmu``, e.g. an earlier commit) are measured too, each right after its
@@ -50,6 +54,11 @@ DOCS = ROOT / "docs"
 STEP = 1e-3
 #: the issue's targets [µs]: a get or set of all ports; a doStep of every FMU but the distributed tire
 TARGET_PORTS, TARGET_STEP, STEP_EXEMPT = 2.5, 3.0, ("LuGreDistributedTire",)
+#: the floor issue 12 measured its targets against (its table: 1.6 µs a set, 1.4 a get, 1.0 a step), so
+#: the targets as multiples of a floor, for a machine whose floor is another
+ISSUE_FLOOR = {"set": 1.6, "get": 1.4, "step": 1.0}
+RELATIVE_TARGET = {"set": TARGET_PORTS / ISSUE_FLOOR["set"], "get": TARGET_PORTS / ISSUE_FLOOR["get"],
+                   "step": TARGET_STEP / ISSUE_FLOOR["step"]}
 
 fmi2Component = ctypes.c_void_p
 LOGGER = ctypes.CFUNCTYPE(None, ctypes.c_void_p, ctypes.c_char_p, ctypes.c_int, ctypes.c_char_p, ctypes.c_char_p)
@@ -206,9 +215,12 @@ def model_costs(name: str, calls: int, reset_every: int) -> dict:
     return {"outputs": statistics.median(outputs) / 1000.0, "advance": statistics.median(steps) / 1000.0}
 
 
-FLOOR_SLAVE = '''
+_FLOOR_HEAD = '''
 from pythonfmu import Fmi2Causality, Fmi2Slave, Real
+'''
 
+FLOOR_SLAVES = {  # pythonfmu builds the one Fmi2Slave subclass of a file: one file each
+    "TrivialFloor": _FLOOR_HEAD + '''
 
 class TrivialFloor(Fmi2Slave):
     """One input, one output (the input), a doStep that does nothing: pythonfmu's own cost per call."""
@@ -221,16 +233,38 @@ class TrivialFloor(Fmi2Slave):
 
     def do_step(self, current_time, step_size):
         return True
-'''
+''',
+    "TrivialFloorWide": _FLOOR_HEAD + '''
+
+class TrivialFloorWide(Fmi2Slave):
+    """Four inputs, five outputs (the inputs, and their sum): the widest of our FMUs' ports, as cheap."""
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self.u = [0.0] * 4
+        for i in range(4):
+            self.register_variable(Real(f"u{i}", causality=Fmi2Causality.input,
+                                        getter=lambda i=i: self.u[i], setter=lambda v, i=i: self.u.__setitem__(i, v)))
+            self.register_variable(Real(f"y{i}", causality=Fmi2Causality.output, getter=lambda i=i: self.u[i]))
+        self.register_variable(Real("y4", causality=Fmi2Causality.output, getter=lambda: sum(self.u)))
+
+    def do_step(self, current_time, step_size):
+        return True
+''',
+}
+FLOORS = tuple(FLOOR_SLAVES)
 
 
-def build_floor(folder: Path) -> Path:
-    """The trivial pythonfmu FMU, built with pythonfmu's builder into ``folder``."""
-    source = folder / "trivial_floor.py"
-    source.write_text(FLOOR_SLAVE)
-    subprocess.run([sys.executable, "-m", "pythonfmu", "build", "-f", str(source), "-d", str(folder)],
-                   check=True, capture_output=True)
-    return folder / "TrivialFloor.fmu"
+def build_floor(folder: Path) -> list[Path]:
+    """The trivial pythonfmu FMUs, built with pythonfmu's builder into ``folder``."""
+    paths = []
+    for name, text in FLOOR_SLAVES.items():
+        source = folder / f"{name.lower()}.py"
+        source.write_text(text)
+        subprocess.run([sys.executable, "-m", "pythonfmu", "build", "-f", str(source), "-d", str(folder)],
+                       check=True, capture_output=True)
+        paths.append(folder / f"{name}.fmu")
+    return paths
 
 
 def table(rows) -> str:
@@ -241,14 +275,24 @@ def table(rows) -> str:
     if before:
         head += ["before: set [µs]", "before: get [µs]", "before: step [µs]"]
     floor = next((r for r in rows if r["name"] == "TrivialFloor"), None)
+    wide = next((r for r in rows if r["name"] == "TrivialFloorWide"), None)
     if floor is not None:
         head += ["÷ floor: set / get / step"]
+    if wide is not None:
+        head += ["÷ wide floor: set / get / step"]
     head.append("targets (≤ 2.5 set/get, ≤ 3 step)")
+    if floor is not None:
+        head.append("targets ÷ floor (set ≤ {set:.2f}×, get ≤ {get:.2f}×, step ≤ {step:.1f}×)".format(**RELATIVE_TARGET))
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in rows:
-        if r["name"] == "TrivialFloor":
+        relative = None
+        if r["name"] in FLOORS:
             verdict = "the floor"
         else:
+            if floor is not None:
+                over = [f"{k} {r[k] / floor[k]:.2f}×" for k in ("set", "get", "step") if r[k] / floor[k] > RELATIVE_TARGET[k]
+                        and not (k == "step" and r["name"] in STEP_EXEMPT)]
+                relative = "met" if not over else "**missed**: " + ", ".join(over)
             ports = r["set"] <= TARGET_PORTS and r["get"] <= TARGET_PORTS
             step = r["step"] <= TARGET_STEP or r["name"] in STEP_EXEMPT
             verdict = "met" if ports and step else "**missed**"
@@ -264,7 +308,11 @@ def table(rows) -> str:
             cells += [f"{b['set']:.2f}", f"{b['get']:.2f}", f"{b['step']:.2f}"] if b else ["–"] * 3
         if floor is not None:
             cells.append(" / ".join(f"{r[k] / floor[k]:.2f}" for k in ("set", "get", "step")))
+        if wide is not None:
+            cells.append(" / ".join(f"{r[k] / wide[k]:.2f}" for k in ("set", "get", "step")))
         cells.append(verdict)
+        if floor is not None:
+            cells.append(relative or "the floor")
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
@@ -277,7 +325,7 @@ def measure(path: Path, calls: int, reset_every: int, costs: bool) -> dict:
         inst.reset()
         row = time_calls(inst, calls, reset_every)
         inst.free()
-    if costs and row["name"] != "TrivialFloor":
+    if costs and row["name"] not in FLOORS:
         row.update(model_costs(row["name"], calls, reset_every))
     return row
 
@@ -326,7 +374,7 @@ def main(argv=None) -> None:
     rows, load = [], [os.getloadavg()[0]]
     with tempfile.TemporaryDirectory(prefix="fmu-calls-floor-") as tmp:
         if not args.no_floor:
-            paths = [build_floor(Path(tmp))] + paths
+            paths = build_floor(Path(tmp)) + paths
         for path in paths:
             other = args.compare / path.name if args.compare is not None else None
             runs, before = [], []
@@ -348,7 +396,10 @@ def main(argv=None) -> None:
             f"times (the smallest of the {args.repeat} medians: the run least disturbed); reset and "
             f"initialised again, untimed, every {args.reset} steps. Each time includes the timer's own cost, "
             f"{timer:.2f} µs (the median of an empty interval). TrivialFloor is a pythonfmu FMU with one input, "
-            f"one output and an empty doStep (pythonfmu's binary, no shim): the floor of any pythonfmu call. "
+            f"one output and an empty doStep (pythonfmu's binary, no shim): the floor of any pythonfmu call; "
+            f"TrivialFloorWide the same with four inputs and five outputs, the widest of our FMUs' ports. Issue "
+            f"12's targets were set where the floor took {ISSUE_FLOOR['set']:g}, {ISSUE_FLOOR['get']:g} and "
+            f"{ISSUE_FLOOR['step']:g} µs; the last column reads them as those multiples of this run's floor. "
             f"\"Model outputs\" and \"model advance\" are the medians of the adapter's `output_values` and "
             f"`advance` called directly in the same process, as many times and reset the same way: the model's "
             f"own cost (physics, a controller's samples) inside a get and a step; the rest of a call is the "

@@ -67,17 +67,23 @@ def test_panic_dry_makes_about_27_fmi_calls_a_step(built_fmus, monkeypatch):
     assert 25 < calls < 30
 
 
-def _car_io(fmus):
+def _initialised(fmus, model: str, name: str, **parameters):
+    """An instance of ``model`` whose FMI calls ``timer`` counts, set up and initialised with ``parameters``."""
     timer = fmi.CallTimer()
     fmi.time_calls(timer)
     try:
-        inst = fmus["QuarterCar"].instantiate("car")
+        inst = fmus[model].instantiate(name)
     finally:
         fmi.time_calls(None)
     inst.setup(0.0)
     inst.enter_initialization()
-    inst.set(v0=20.0, preset="consistent")
+    inst.set(**parameters)
     inst.exit_initialization()
+    return inst, timer
+
+
+def _car_io(fmus):
+    inst, timer = _initialised(fmus, "QuarterCar", "car", v0=20.0, preset="consistent")
     io = InstanceIO(inst, ["Fx", "Tb"], ["v", "Fz", "ax", "Tb"], {"v": (), "Fz": ("Fx",), "ax": ("Fx",)})
     timer.calls = 0
     return inst, io, timer
@@ -120,17 +126,8 @@ def test_a_refused_input_fails_where_it_is_sent_with_the_fmus_message(fmus):
 
 def test_a_boolean_output_is_cached_and_read_bare(fmus):
     """A controller's ``active``: one fmi2GetBoolean while it is stale, none while it is not."""
-    timer = fmi.CallTimer()
-    fmi.time_calls(timer)
+    inst, timer = _initialised(fmus, "BangBangABS", "abs", modulating=True, v=20.0, omega=20.0 / 0.3)
     try:
-        inst = fmus["BangBangABS"].instantiate("abs")
-    finally:
-        fmi.time_calls(None)
-    try:
-        inst.setup(0.0)
-        inst.enter_initialization()
-        inst.set(modulating=True, v=20.0, omega=20.0 / 0.3)
-        inst.exit_initialization()
         io = InstanceIO(inst, ["Tb_driver"], ["Tb_cmd", "active"], {"Tb_cmd": None, "active": None})
         timer.calls = 0
         io.set("Tb_driver", 0.0)

@@ -180,13 +180,15 @@ def cost_summary(page: Path) -> str:
     x = [number(r["FMUs"]) for r in fmus]
     y = [number(r["per step [µs]"]) for r in fmus]
     mx, my = sum(x) / len(x), sum(y) / len(y)
-    slope = sum((a - mx) * (b - my) for a, b in zip(x, y)) / sum((a - mx) ** 2 for a in x)
+    spread = sum((a - mx) ** 2 for a in x)
+    per_fmu = (f"each FMU adds about {sum((a - mx) * (b - my) for a, b in zip(x, y)) / spread:.0f} µs a step "
+               f"(least squares over {x[0]:g} to {x[-1]:g} FMUs)" if spread > 0 else
+               f"what each FMU adds is not known (one system size measured: {x[0]:g} FMUs)")
     change = c1 / c0 - 1
     return (f"In this run: {n1 // n0 if n1 % n0 == 0 else round(n1 / n0, 1)} times the cells ({n0} to {n1}) cost "
             f"{abs(change):.0%} {'more' if change >= 0 else 'less'} a step ({c0:.0f} against {c1:.0f} µs); over "
             f"{times[0]['simulated [s]']} to {times[-1]['simulated [s]']} s simulated a step costs {min(per_t):.0f} "
-            f"to {max(per_t):.0f} µs; and each FMU adds about {slope:.0f} µs a step (least squares over "
-            f"{x[0]:g} to {x[-1]:g} FMUs).\n")
+            f"to {max(per_t):.0f} µs; and {per_fmu}.\n")
 
 
 def _errors(table: list[dict]) -> dict:

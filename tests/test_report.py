@@ -61,8 +61,11 @@ def test_a_failing_part_is_reported_and_the_others_kept(fake_clone, tmp_path, ca
     out = tmp_path / "report"
     assert main(["report", "--out", str(out), "--json"]) == 1
     captured = capsys.readouterr()
-    parts = json.loads(captured.out)["parts"]
+    said = json.loads(captured.out)
+    parts = said["parts"]
     assert [(p["name"], p["ok"]) for p in parts] == [("good", True), ("bad", False)]
+    assert said["report"] == str(out / "report.md") and said["html"] == str(out / "report.html")
+    assert (out / "report.html").is_file()  # what --json names is there
     assert "exited with status 3: the model refused: tau = -1 is out of range" in parts[1]["error"]
     line = captured.err.strip()
     assert line.startswith("abs-cosim: error: 1 part(s) failed: bad (") and "\n" not in line
@@ -159,7 +162,8 @@ def test_the_goals_are_decided_from_the_measured_numbers(tmp_path):
                "| fmpy.ssp.simulate_ssp (extract, instantiate, run) | 0.8 | 0.396 | 113 | 0.40× | 49.31 |\n"
                "| libcosim 0.11 (child process; stepping timed inside it) | 2.6 | 2.030 | 580 | 2.05× | 49.31 |\n\n"
                "| master | wall [s] | inside FMU calls [s] | overhead [s] | overhead / inside FMU | FMI calls per step |\n"
-               "|---|---|---|---|---|---|\n| ours, gauss-seidel | 0.9 | 0.75 | 0.15 | 20% | 34.1 |\n")
+               "|---|---|---|---|---|---|\n| ours, gauss-seidel | 0.9 | 0.75 | 0.15 | 20% | 34.1 |\n"
+               "| ours, jacobi | 0.9 | 0.70 | 0.20 | 29% | 33.0 |\n")
     sweeps = ("| run | cases | whole sweep [s] | cluster start-up [s] | running [s] | cases per s | parallel efficiency |\n"
               "|---|---|---|---|---|---|---|\n| this process, one by one (no Dask) | 16 | 9.0 | 0.0 | 9.0 | 1.78 | — |\n"
               "| LocalCluster, 1 worker | 16 | 11.0 | 0.7 | 10.3 | 1.55 | 100% |\n"
@@ -174,9 +178,22 @@ def test_the_goals_are_decided_from_the_measured_numbers(tmp_path):
     goals = text.split("<!-- goals:begin -->")[1].split("<!-- goals:end -->")[0]
     assert "| 0.40× its speed (283 against 113 µs a step) | **missed**, by a factor 5.0 |" in goals
     assert "| 2.05× libcosim's speed (0.99 against 2.03 s of stepping) | met |" in goals
-    assert "| 20% (34.1 FMI calls a step) | met |" in goals
+    # judged on the worse of the two algorithms
+    assert "| Gauss-Seidel 20%, Jacobi 29% (34.1 FMI calls a step) | **missed**, by 4 points |" in goals
+    assert "| 283 µs (our master, Gauss-Seidel) | **missed**, by a factor 2.8 |" in goals  # panic-dry ≤ 100 µs
+    assert "| thesis-smc ≤ 40 µs a step (issue 12) | not measured (no loop-evaluations table) | — |" in goals
     assert "| 84% (16 panic stops: 10.3 s on 1 worker, 6.1 s on 2) | **missed**, by 1 points |" in goals
     assert "+3.2 and +2.0 MiB per 100 cases" in goals and "not judged: 200 cases, the goal is over 1000" in goals
     assert "ours is 2.05× libcosim's speed (faster)" in text
     assert "parallel efficiency 84% on 2 workers (16 cases" in text
     assert "Not measured in this run." in text.split("cost-growth-summary:begin -->")[1]
+
+
+def test_the_thesis_smc_goal_is_read_from_the_loop_table(tmp_path):
+    loops = ("| scenario | the loop's Jacobian | loop evaluations a step | FMI calls a step | µs a step (calls timed) |\n"
+             "|---|---|---|---|---|\n| thesis-smc | differences | 2.00 | 14.21 | 41 |\n"
+             "| thesis-smc | directional derivatives | 2.00 | 14.21 | 38 |\n")
+    (tmp_path / "benchmarks.md").write_text("# B\n\n<!-- goals:begin -->\n<!-- goals:end -->\n\n"
+                                            f"<!-- loop-evaluations:begin -->\n{loops}<!-- loop-evaluations:end -->\n")
+    goals = _summary(tmp_path).split("<!-- goals:begin -->")[1].split("<!-- goals:end -->")[0]
+    assert "| thesis-smc ≤ 40 µs a step (issue 12) | 38 µs (every FMI call timed" in goals and "| met |" in goals

@@ -288,11 +288,12 @@ def _report(args) -> int:
         raise UsageError(str(err)) from None
     failed = [r for r in results if not r.ok]
     if args.json:
-        print(json.dumps({"report": str(path), "parts": [{"name": r.part.name, "ok": r.ok, "seconds": r.seconds,
+        print(json.dumps({"report": str(path), "html": str(path.with_suffix(".html")),
+                          "parts": [{"name": r.part.name, "ok": r.ok, "seconds": r.seconds,
                                                           "log": str(r.log), "error": r.why or None}
                                                          for r in results]}, indent=2))
     else:
-        print(f"report written to {path}")
+        print(f"report written to {path} and {path.with_suffix('.html')}")
     if failed:
         print(f"abs-cosim: error: {len(failed)} part(s) failed: " + "; ".join(f"{r.part.name} ({r.why})" for r in failed),
               file=sys.stderr)

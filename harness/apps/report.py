@@ -79,6 +79,7 @@ PARTS = (
         ("benchmarks/cost_growth.py", ["--cells", "10", "20", "40", "100", "200", "400", "--times", "0.5", "1", "2",
                                        "3.5", "--corners", "1", "2", "4", "8"],
          ["--cells", "10", "40", "200", "--times", "0.5", "2", "--corners", "1", "4"]),
+        ("benchmarks/loop_evaluations.py", [], []),  # thesis-smc's µs a step: an issue 12 goal
         ("benchmarks/summary.py", [], []),     # the goals and the sentences with numbers, from the tables above
     ]),
 )

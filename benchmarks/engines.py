@@ -15,8 +15,10 @@ step. Repetitions are interleaved (engine A, B, C, A, B, C, ...) and the median 
 a slow moment of the shared machine hits every engine alike. Then, in separate runs:
 
 * our master's overhead: the FMI calls timed one by one (fmi.CallTimer); overhead = the
-  untimed wall time minus the time inside FMU calls;
-* simulate_ssp's FMI calls counted and timed the same way (FMPy's call wrapper patched).
+  untimed wall time minus the time inside FMU calls, each the fastest of at least five runs,
+  timed and untimed interleaved; where a step's time goes, by instance and call;
+* simulate_ssp's FMI calls counted and timed the same way (FMPy's call wrapper patched);
+* each FMU's doStep alone and interleaved with the other FMUs' steps (what sharing the caches costs).
 
     python benchmarks/engines.py [--repeat 3] [--stop-time 3.5] [--step 1e-3]
 """
@@ -136,6 +138,7 @@ def measure(stop_time: float, step: float, repeat: int) -> dict:
             out = {"runs": runs, "n_steps": e.n_steps, "stop_time": stop_time, "step": step}
             out["master_overhead"] = _master_overhead(e, max(repeat, 5))
             out["ssp_calls"] = _ssp_calls(e)
+            out["interleaving"] = _interleaving(e)
         finally:
             e.close()
     return out
@@ -143,7 +146,7 @@ def measure(stop_time: float, step: float, repeat: int) -> dict:
 
 def _master_overhead(e: Engines, repeat: int) -> dict:
     """Our master's time inside FMU calls (every call timed), for both algorithms: runs with the calls
-    timed interleaved with untimed ones, the median of each; the calls of the median timed run by
+    timed interleaved with untimed ones, the fastest of each; the calls of the fastest timed run by
     instance and function."""
     out = {}
     for alg, system in e.systems.items():
@@ -164,12 +167,56 @@ def _master_overhead(e: Engines, repeat: int) -> dict:
                                 {key: tuple(v) for key, v in timer.by_call.items() if v[1]}))
         finally:
             timed.close()
-        inside, wall_timed, calls, by_call = sorted(insides, key=lambda r: r[0])[len(insides) // 2]
+        # the least disturbed of each: a busy moment of a shared machine only adds time, and the overhead is
+        # a difference of two of these, which a median of few runs leaves at the mercy of one slow spell
+        inside, wall_timed, calls, by_call = min(insides, key=lambda r: r[0])
         out[alg] = {"inside_fmu_s": inside, "calls_per_step": calls / e.n_steps,
-                    "wall_s": statistics.median(walls), "wall_timed_s": wall_timed,
+                    "wall_s": min(walls), "wall_timed_s": wall_timed,
                     "by_call": {f"{i} {f}": {"us_per_step": s / e.n_steps * 1e6, "calls_per_step": c / e.n_steps}
                                 for (i, f), (s, c) in by_call.items()}}
     return out
+
+
+def _interleaving(e: Engines, rounds: int = 1000, repeat: int = 3) -> dict:
+    """What one fmi2DoStep of each FMU costs alone (``rounds`` steps of that FMU in a row) and interleaved
+    with the other FMUs' steps (``rounds`` rounds of every FMU stepping once, in stepping order), on the
+    warm Gauss-Seidel master's instances, inputs held: the smallest of ``repeat`` medians, in µs."""
+    m = e.masters["gauss-seidel"]
+    sc = m.system.scenario
+    saved = sc.stop_time
+    sc.stop_time = 0.05  # instances initialised and braking, then stepped on from there
+    try:
+        m.run()
+    finally:
+        sc.stop_time = saved
+    order = list(m.system.stepping_order)
+    calls = {name: (m.io[name]._do_step, m.io[name]._component) for name in order}
+    clock = time.perf_counter_ns
+    now = {name: m.io[name].instance.time for name in order}  # where each instance's last step ended
+
+    def step(name):
+        do_step, component = calls[name]
+        start = clock()
+        status = do_step(component, now[name], e.step, 1)
+        spent = clock() - start
+        if status > 1:
+            raise RuntimeError(f"{name}: fmi2DoStep returned {status} at t = {now[name]:g}")
+        now[name] += e.step
+        return spent
+
+    alone = {name: [] for name in order}
+    together = {name: [] for name in order}
+    for _ in range(repeat):  # alternately, the smallest median of each: the least disturbed
+        for name in order:
+            alone[name].append(statistics.median(step(name) for _ in range(rounds)) / 1000)
+        spent = {name: [] for name in order}
+        for _ in range(rounds):
+            for name in order:
+                spent[name].append(step(name))
+        for name in order:
+            together[name].append(statistics.median(spent[name]) / 1000)
+    m.run()  # leave the instances as a run leaves them
+    return {name: {"alone_us": min(alone[name]), "interleaved_us": min(together[name])} for name in order}
 
 
 def _ssp_calls(e: Engines) -> dict:
@@ -242,6 +289,14 @@ def report(m: dict) -> str:
     by = ", ".join(f"{k} {v:.0f}" for k, v in sorted(sspc["by_function"].items()))
     lines += ["", f"simulate_ssp's calls per step: {by}."]
     lines += ["", where_the_time_goes(oh["gauss-seidel"], n)]
+    if "interleaving" in m:
+        lines += ["", "One fmi2DoStep of each FMU alone (1000 steps of that FMU in a row) and interleaved with the "
+                  "other FMUs' steps (1000 rounds of all six stepping once, in stepping order), on the warm "
+                  "master's instances with their inputs held; the smallest of three medians, alternately:", "",
+                  "| instance | doStep alone [µs] | interleaved [µs] | interleaved ÷ alone |", "|---|---|---|---|"]
+        for name, r in m["interleaving"].items():
+            lines.append(f"| {name} | {r['alone_us']:.1f} | {r['interleaved_us']:.1f} | "
+                         f"{r['interleaved_us'] / r['alone_us']:.2f}× |")
     return "\n".join(lines) + "\n"
 
 
@@ -256,7 +311,7 @@ def where_the_time_goes(o: dict, n_steps: int) -> str:
             table.setdefault(instance, {})[fn_names.get(function, function)] = (v["us_per_step"], v["calls_per_step"])
     functions = [f for f in fn_names.values() if any(f in row for row in table.values())]
     per_step = o["wall_s"] / n_steps * 1e6
-    lines = [f"Where one Gauss-Seidel step's {per_step:.0f} µs go (the median timed run: µs a step inside each "
+    lines = [f"Where one Gauss-Seidel step's {per_step:.0f} µs go (the fastest timed run: µs a step inside each "
              "instance's calls, and calls a step):", "",
              "| instance | " + " | ".join(functions) + " | all its calls |", "|---|" + "---|" * (len(functions) + 1)]
     for instance in sorted(table, key=lambda i: -sum(t for t, _ in table[i].values())):

@@ -135,19 +135,16 @@ class CoSimulation:
         self._readers = {}   # (component, variable) -> () -> value
         self._writers = {}   # (component, output) -> [(destination's step multiple, (value) -> None)]
         self._gauss_seidel_inputs = {name: [] for name in system.components}  # [(source, read, write)]
-        self._labels = {}  # id(reader or writer) -> its name in the schedule
-        self._write_targets = {}  # id(writer) -> (component, input)
+        self._write_targets = {}  # id(writer) -> (component, input): for the schedule
         for c in system.connections:
             node = (c.src, c.output)
             read = self._readers.setdefault(node, self.io[c.src].reader(c.output))
             write = self.io[c.dst].writer(c.input)
-            self._labels[id(write)] = f"set_{c.dst}_{c.input}"
             self._write_targets[id(write)] = (c.dst, c.input)
             self._writers.setdefault(node, []).append((self._multiple[c.dst], write))
             self._gauss_seidel_inputs[c.dst].append((c.src, read, write))
         for node in columns:
             self._readers.setdefault(node, self.io[node[0]].reader(node[1]))
-        self._labels.update((id(read), f"get_{c}_{o}") for (c, o), read in self._readers.items())
         self._recorders = [(node, self._readers[node]) for node in columns]
         self._loop_solvers = {id(item): self._loop_solver(item) for item in system.propagation
                               if isinstance(item, LoopGroup)}

@@ -69,15 +69,16 @@ def build(master) -> Schedule:
     system = master.system
     multiple = master._multiple
     out = _Writer()
-    labels = master._labels  # id(reader or writer) -> what it does, e.g. get_car_v, set_tire_v
     gauss_seidel = system.scenario.algorithm == "gauss-seidel"
+    node_of = {id(reader): node for node, reader in master._readers.items()}
 
-    def read(node, reader) -> str:
+    def read(node) -> str:
         """An expression for the value of output ``node``: the cache's test written out where the
         instance's InstanceIO allows it (``inline_read``), else a call of its reader."""
         parts = master.io[node[0]].inline_read(node[1])
         if parts is None:
-            return f"{out.name(labels[id(reader)], reader)}()"
+            reader = master._readers[node]
+            return f"{out.name(f'get_{node[0]}_{node[1]}', reader)}()"
         stale, values, fetch, j = parts
         comp = node[0]
         return (f"({out.name(f'{comp}_out', values)}[{j}] if {j} not in {out.name(f'{comp}_stale', stale)} "
@@ -89,7 +90,7 @@ def build(master) -> Schedule:
         dst, name = master._write_targets[id(writer)]
         parts = master.io[dst].inline_write(name)
         if parts is None:
-            return f"{out.name(labels[id(writer)], writer)}({var})"
+            return f"{out.name(f'set_{dst}_{name}', writer)}({var})"
         held, set_at, i = parts
         return f"if {out.name(f'{dst}_in', held)}[{i}] != {var}: {out.name(f'{dst}_set', set_at)}({i}, {var})"
 
@@ -113,9 +114,8 @@ def build(master) -> Schedule:
             for src, reader, writer in master._gauss_seidel_inputs[comp]:
                 if src not in stepped:
                     continue
-                node = next(n for n, r in master._readers.items() if r is reader)
                 src_due = _due("k", stepped[src])
-                passing = [f"g = {read(node, reader)}", write(writer, "g")]
+                passing = [f"g = {read(node_of[id(reader)])}", write(writer, "g")]
                 if src_due and src_due != due:
                     lines += [f"if {src_due}:"] + ["    " + line for line in passing]
                 else:
@@ -134,7 +134,7 @@ def build(master) -> Schedule:
 
     def pass_on(node, var: str) -> None:
         due = _due("k", multiple[node[0]])
-        expression = read(node, master._readers[node])
+        expression = read(node)
         if due is None:
             out.emit(1, f"{var} = {expression}")
         else:  # held between its steps: the value is kept in the master's cache
@@ -157,7 +157,7 @@ def build(master) -> Schedule:
             var = value[item] = f"v{len(value)}"
             pass_on(item, var)
 
-    columns = [value[node] if node in value else read(node, reader) for node, reader in master._recorders]
+    columns = [value[node] if node in value else read(node) for node, _ in master._recorders]
     out.emit(1, f"return ({', '.join(columns)}{',' if len(columns) == 1 else ''})")
 
     source = "\n".join(out.lines) + "\n"

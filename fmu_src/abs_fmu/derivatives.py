@@ -49,7 +49,6 @@ def install(cls, physics) -> None:
         return
     plain = cls.get_real  # AbsSlave's fast getter: total itself (it falls back on the full way)
     cls._partial_pairs = None  # hidden vr -> (output, input), the same for every instance (``_pair``)
-    cls._partial_outputs = tuple(v.name for v in cls.VARIABLES if v.kind == "output")
     failed = TOTAL["get_real"][1]  # what a failed fmi2GetReal gives: one NaN per reference
 
     def get_real(self, *args):
@@ -95,12 +94,12 @@ def partial_values(slave, vrs) -> list[float]:
 
 
 def _outputs(slave, model) -> dict:
-    """The Real outputs by name, from the slave's read cache (filled if empty: once per change of
-    inputs or state, as a read of the outputs fills it); computed afresh only where a non-finite
-    value kept one out of the cache."""
+    """The Real outputs (and locals) by name, as ``Model.outputs`` gives them, from the slave's read cache
+    (filled if empty: once per change of inputs or state, as a read of the outputs fills it); computed
+    afresh only where a non-finite value kept one out of the cache."""
     real = (slave._cache or slave._fill_cache())[0]
     try:
-        return {name: real[vr] for vr, name in slave._ports.real_out if name in slave._partial_outputs}
+        return {name: real[vr] for vr, name in slave._ports.real_out}
     except KeyError:
         return slave.output_values(model)
 

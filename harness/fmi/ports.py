@@ -86,15 +86,14 @@ class InstanceIO:
             return dependencies.get(output) is None or on in dependencies[output]
 
         self._affects = [tuple(j for j, o in enumerate(real_out) if depends(o, name)) for name in real_in]
-        self._discrete = []
-        self._discrete_index = {}  # output name -> (its group, its index in the group)
-        for function, names in discrete.items():
-            group = _Discrete(instance, function, [variables[n].vr for n in names])
-            self._discrete.append(group)
-            self._discrete_index.update((n, (group, k)) for k, n in enumerate(names))
+        groups = [(_Discrete(instance, function, [variables[n].vr for n in names]), names)
+                  for function, names in discrete.items()]
+        self._discrete = [group for group, _ in groups]
+        # output name -> (its group, its index in the group)
+        self._discrete_index = {n: (group, k) for group, names in groups for k, n in enumerate(names)}
         # input index -> the Integer and Boolean groups it can change
-        self._affects_discrete = [tuple(g for g in self._discrete if any(
-            depends(n, name) for n, (group, _) in self._discrete_index.items() if group is g)) for name in real_in]
+        self._affects_discrete = [tuple(group for group, names in groups if any(depends(n, name) for n in names))
+                                  for name in real_in]
         self._everything = frozenset(range(len(real_out)))
         self._get = instance.c_function("fmi2GetReal")
         self._set = instance.c_function("fmi2SetReal")
@@ -102,7 +101,8 @@ class InstanceIO:
         self._component = instance.component
         self._in_value: list = [None] * len(self._in_vr)  # changed in place only: the schedule holds them
         self._stale: set = set(self._everything)
-        self._inline = (self._fetch, self._set_at)  # one bound method each, for the schedule's names
+        # one bound method each, so that the schedule names each once
+        self._fetch_bound, self._set_at_bound = self._fetch, self._set_at
         self.forget()
 
     # ------------------------------------------------------------------ state of the cache
@@ -237,7 +237,7 @@ class InstanceIO:
         j = self._out_index.get(name)
         if j is None or type(self).reader is not InstanceIO.reader or type(self)._get_at is not InstanceIO._get_at:
             return None
-        return self._stale, self._out_value, self._inline[0], j
+        return self._stale, self._out_value, self._fetch_bound, j
 
     def inline_write(self, name: str):
         """(held, set_at, i) for setting Real input ``name`` in line, as ``_set_at`` does:
@@ -245,7 +245,7 @@ class InstanceIO:
         i = self._in_index.get(name)
         if i is None or type(self).writer is not InstanceIO.writer or type(self)._set_at is not InstanceIO._set_at:
             return None
-        return self._in_value, self._inline[1], i
+        return self._in_value, self._set_at_bound, i
 
     def _read_discrete(self, group: _Discrete) -> None:
         """Fetch a group of Integer or Boolean outputs, in one call."""

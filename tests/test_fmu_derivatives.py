@@ -27,7 +27,7 @@ from helpers import said, shim_case as child
 
 #: the models whose physics has the ``partials`` hook
 PROVIDING = ("QuarterCar", "LuGreLumpedTire", "LuGreDistributedTire", "TwoAxleCar", "TwoAxleCarLagged",
-             "LuGre2DTire")
+             "LuGre2DTire", "MagicFormulaTire")
 
 
 

@@ -168,3 +168,53 @@ def test_the_fmu_reads_its_slip_angle_from_vy(instance):
     got = inst.get("Fx", "Fy", "Mz", "alpha")
     assert got == pytest.approx([fx, fy, mz, alpha], rel=1e-12)
     assert got[1] > 0 and got[2] < 0  # ISO 8855: side force to the left, torque restoring
+
+
+def _five_point(f, x, h):
+    """f'(x) by the fourth-order central difference (truncation h^4 f^(5) / 30)."""
+    return (-f(x + 2 * h) + 8 * f(x + h) - 8 * f(x - h) + f(x - 2 * h)) / (12 * h)
+
+
+@pytest.mark.parametrize("camber_deg", [0.0, 2.0])
+def test_the_tires_partials_equal_differences_of_its_outputs(camber_deg):
+    """``MagicFormulaTire.partials`` (analytic, ``magic_formula_slopes``) against fourth-order central
+    differences of its own outputs in every input, on a grid that crosses both zero-slip lines, a speed
+    below v_eps, reversing, loads under the 1 mN floor and up to 9 kN, and two road factors: within 1e-6
+    of the slope plus the rounding of the outputs (64 ulps over the step)."""
+    values = mf.MagicFormulaTire.default_values()
+    values["camber"] = math.radians(camber_deg)
+    tire = mf.MagicFormulaTire.from_values(values)
+    checked = 0
+    for v in (20.0, 0.05, -3.0):
+        for vy in (0.0, 0.7, -2.0):
+            for slip in (0.0, 0.03, 0.2, 1.0):
+                for Fz in (0.0005, 800.0, 4071.0, 9000.0):
+                    for theta in (1.0, 3.0):
+                        u = {"v": v, "vy": vy, "omega": (1 - slip) * v / tire.R, "Fz": Fz, "theta": theta}
+                        partials = tire.partials(0.0, [], u)
+                        for name in u:
+                            h = 1e-7 * max(1.0, abs(u[name]))  # the camber kink of M_z is 1e-4 m/s away in vy
+                            if name == "Fz" and Fz < 1e-3:
+                                h = 1e-8  # the floor's kink is at 1 mN
+                            for out in ("Fx", "Fy", "Mz", "mu", "kappa", "alpha"):
+                                def y(s):
+                                    return tire.outputs(0.0, [], {**u, name: s})[out]
+                                quotient = _five_point(y, u[name], h)
+                                allowed = 1e-6 * abs(quotient) + 64 * np.finfo(float).eps * max(1.0, abs(y(u[name]))) / h
+                                assert abs(partials[out].get(name, 0.0) - quotient) <= allowed, (out, name, u)
+                                checked += 1
+    assert checked == 3 * 3 * 4 * 4 * 2 * 5 * 6
+
+
+def test_the_load_slopes_are_the_factors_slopes():
+    """dF_x/dF_z of pure braking by hand from Table B.2: dD/dF_z = (2 a1 f_z + a2) / 1000 is the whole slope
+    at the peak (there dF_x/dB = dF_x/dE = 0: the curve is flat in its own slip), so the load slope at the
+    peak slip is the peak's: -(2 (-21.3) 4.071 + 1144) / 1000 = -0.97 (braking, ISO sign)."""
+    from abs_physics.magic_formula_slopes import combined_slopes
+
+    fz = QUARTER_CAR_LOAD
+    B, C_, D, E = mf.factors(fz, C)
+    s_peak = mf.peak_slip(B, C_, E) / 100.0
+    d_load = combined_slopes(-s_peak, 0.0, fz, 0.0, C, CY, CZ)[2]
+    assert d_load[0] == pytest.approx(-(2 * -21.3 * fz / 1000 + 1144) / 1000, rel=1e-9)
+    assert d_load[1:] == (0.0, 0.0)  # pure braking: no side force or torque to move

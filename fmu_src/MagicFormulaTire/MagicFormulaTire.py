@@ -13,7 +13,8 @@ class MagicFormulaTire(TireSlave):
 
     PHYSICS = magic_formula.MagicFormulaTire
     description = "Magic Formula tire, Appendix B (Bakker, Nyborg, Pacejka 1987): F_x, F_y, M_z, combined slip"
-    # The Magic Formula's shape depends on the load, so mu reads Fz too.
-    VARIABLES = (*tire_ports(mu_depends=("v", "omega", "Fz", "theta"),
+    # The Magic Formula's shape depends on the load, so mu reads Fz too; in combined slip the brake force
+    # reads the slip angle, so vy.
+    VARIABLES = (*tire_ports(mu_depends=("v", "vy", "omega", "Fz", "theta"),
                              lateral_depends=("v", "vy", "omega", "Fz", "theta")),
                  *GEOMETRY_PARAMETERS, *MAGIC_FORMULA_PARAMETERS)

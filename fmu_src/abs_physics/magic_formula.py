@@ -15,6 +15,7 @@ the same way the LuGre models do (DESIGN section 3).
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, fields
 
@@ -143,6 +144,7 @@ def aligning_torque_factors(Fz: float, gamma: float, c: LateralCoefficients) -> 
     return B, c.C, D, E, c.a9 * gamma, (c.a10 * (fz * fz) + c.a11 * fz) * gamma
 
 
+@functools.lru_cache(maxsize=64)  # a tire's outputs and partials at one load ask twice; four tires interleave
 def peak_slip(B: float, C: float, E: float) -> float:
     """The slip x_m > 0 where the curve ``shape`` peaks: B phi(x_m) = tan(pi / (2 C)), solved by Newton
     (phi is increasing for E < 1). A curve with no interior peak (C <= 1, or E >= 1) has none; the
@@ -223,6 +225,41 @@ class MagicFormulaTire(Tire):
         fx, fy, mz = combined(self.kappa(u), self.alpha(u), fz, u["theta"], self.camber, self.coefficients,
                               self.side_force, self.aligning_torque)
         return self.outputs_from(u, fx / load, 0.0, fy / load, mz)
+
+    def partials(self, t, x, u, d=None, outputs=None):
+        """The outputs' slopes in the inputs: ``magic_formula_slopes.combined_slopes`` in (kappa, alpha, F_z)
+        chained through kappa(v, omega) and alpha(v, vy), the 1/theta and, below 1 mN, ``mu``'s floor
+        (there F_x = mu(1 mN) F_z: linear in F_z; M_z, not a force per load, is held)."""
+        from .magic_formula_slopes import combined_slopes  # the slopes only where a host asks for them
+
+        fz, theta = u["Fz"], u["theta"]
+        load = max(fz, 1e-3)
+        floored = fz < 1e-3
+        kappa, alpha = self.kappa(u), self.alpha(u)
+        if outputs is not None and fz > 0.0:  # the master has just read them: F_x = mu F_z, F_y = mu_y F_z
+            forces = (outputs["mu"] * load, outputs["Fy"] / fz * load, outputs["Mz"])
+        else:
+            forces = combined(kappa, alpha, fz, theta, self.camber, self.coefficients, self.side_force,
+                              self.aligning_torque)
+        d_kappa, d_alpha, d_load = combined_slopes(kappa, alpha, load, self.camber, self.coefficients,
+                                                   self.side_force, self.aligning_torque)
+        k_u, a_u = self.kappa_partials(u), self.alpha_partials(u)
+        scale = fz / load  # F_x = mu F_z with mu = f_x(load) / load
+        result = {}
+        for name, i, per_load in (("Fx", 0, True), ("Fy", 1, True), ("Mz", 2, False)):
+            s = scale if per_load else 1.0
+            f_k, f_a = d_kappa[i] / theta * s, d_alpha[i] / theta * s
+            if floored:
+                f_z = forces[i] / load if per_load else 0.0
+            else:
+                f_z = d_load[i] / theta
+            result[name] = {"v": f_k * k_u["v"] + f_a * a_u["v"], "vy": f_a * a_u["vy"],
+                            "omega": f_k * k_u["omega"], "Fz": f_z, "theta": -forces[i] / theta * s}
+        fx = result["Fx"]  # mu = F_x / F_z above the floor, f_x(1 mN) / 1 mN below it
+        result["mu"] = {k: fx[k] / fz if not floored else fx[k] / scale / load for k in ("v", "vy", "omega", "theta")}
+        result["mu"]["Fz"] = 0.0 if floored else (d_load[0] / theta - forces[0] / load) / load
+        result.update(kappa=k_u, alpha=a_u, z={})
+        return result
 
     def steady_braking_mu(self, slip_, v, theta, Fz):
         """The static map at braking slip lambda (the same at every speed) under the load Fz > 0."""

@@ -74,10 +74,17 @@ def install(cls, physics) -> None:
 def partial_values(slave, vrs) -> list[float]:
     """The partials the hidden references ``vrs`` name, at the slave's current time, state and inputs.
     The outputs there go with them (``Model.partials``): the master has just read them, so they come
-    from the slave's cache rather than being computed again."""
+    from the slave's cache rather than being computed again. The partials are kept with that cache: a
+    host asks once per known input (one column of the Jacobian a call), all at the same point."""
     model = slave._built_model()
-    x, d = slave.current_state(model)
-    partials = model.partials(slave._time, x, slave.inputs(), d, _outputs(slave, model))
+    cache = slave._cache or slave._fill_cache()
+    held = slave.__dict__.get("_partials_held")
+    if held is not None and held[0] is cache:  # the same inputs and state: a host asks once per known input
+        partials = held[1]
+    else:
+        x, d = slave.current_state(model)
+        partials = model.partials(slave._time, x, slave.inputs(), d, _outputs(slave, model))
+        slave._partials_held = (cache, partials)  # every change of inputs or state makes a new cache
     values = []
     for vr in vrs:
         try:

@@ -16,6 +16,9 @@ differences, as before).
 from __future__ import annotations
 
 import ctypes
+import math
+
+import numpy as np
 
 #: fmi2GetDirectionalDerivative's status codes at most this are a success (fmi2OK, fmi2Warning)
 _WARNING = 1
@@ -59,11 +62,10 @@ class LoopJacobian:
             return None
         if self.n == 2:  # J^2 = tr(J) J - det(J) I (Cayley-Hamilton): zero where both are
             return j if j[0][0] + j[1][1] == 0.0 and j[0][0] * j[1][1] - j[0][1] * j[1][0] == 0.0 else None
-        power = j
-        for _ in range(self.n - 1):
-            power = [[sum(power[r][m] * j[m][c] for m in range(self.n)) for c in range(self.n)]
-                     for r in range(self.n)]
-        return j if all(v == 0.0 for row in power for v in row) else None
+        power = np.array(j)  # J^(2^k) with 2^k >= n: zero exactly where J^n is (a car's loop has twelve)
+        for _ in range(max(1, math.ceil(math.log2(self.n)))):
+            power = power @ power
+        return j if not power.any() else None
 
 
 _ONE = (ctypes.c_double * 1)(1.0)

@@ -24,6 +24,31 @@ def test_compare_writes_table_json_and_plots(built_fmus, tmp_path, capsys):
     assert (out / "comparison.png").stat().st_size > 30_000
 
 
+def test_compare_on_the_four_wheel_car_shows_its_course_and_its_four_wheels(built_fmus, tmp_path, capsys):
+    """A car scenario compared: the car's columns (MFDD, yaw rate, heading, deviation, steering), the shipped
+    run's row equal to the same run made alone, per-wheel PI shorter than no ABS and without a locked wheel,
+    and the two overlay figures (course; the four slips)."""
+    from abs_cosim import simulate
+    from abs_cosim.analysis.compare import CAR_COLUMNS
+
+    out = tmp_path / "cmp"
+    assert main(["compare", "car-straight-dry", "--controllers", "scenario", "pi", "--v0", "15",
+                 "--out", str(out), "--json"]) == 0
+    said = json.loads(capsys.readouterr().out)
+    rows = json.loads((out / "comparison.json").read_text())["controllers"]
+    assert [r["controller"] for r in rows] == ["scenario", "pi"] and rows[0]["label"] == "as shipped (no ABS)"
+    alone = simulate("car-straight-dry", v0=15.0).metrics
+    assert rows[0]["stopping_distance_m"] == alone["stopping_distance_m"]
+    assert rows[0]["mfdd_mps2"] == alone["mfdd_mps2"]
+    assert rows[1]["stopping_distance_m"] < 0.95 * rows[0]["stopping_distance_m"]
+    assert rows[0]["locked_time_s"] > 0.3 and rows[1]["locked_time_s"] == 0.0
+    table = (out / "comparison.md").read_text()
+    assert all(m.heading in table for m in CAR_COLUMNS) and "MFDD" in table
+    for name in ("comparison.png", "comparison_wheels.png"):
+        assert (out / name).stat().st_size > 30_000
+    assert [r["stopping_distance_m"] for r in said] == [r["stopping_distance_m"] for r in rows]
+
+
 @pytest.mark.parametrize("args, message", [
     (["compare", "panic-dry", "--controllers", "fuzzy"], "controllers = 'fuzzy' is not known"),
     (["compare", "thesis-open-loop"], "has no ABS controller"),

@@ -171,3 +171,22 @@ def test_run_with_a_controller_at_every_wheel(built_fmus, tmp_path, capsys):
     assert main(["run", "car-straight-dry", "--controller", "foo", "--out", str(tmp_path / "x")]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "controller = 'foo' is not known: allowed one of none, pi" in err
+
+
+def test_the_top_view_draws_the_iso_3888_1_cones_of_the_drivers_track(built_fmus):
+    """The lane change's cones: the three coned lanes of ISO 3888-1 (entry 15 m, side lane 25 m from 45 m,
+    exit 15 m from 95 m) at both edges, one at least every 5 m, widths 1.1 b + 0.25, 1.2 b + 0.25 and
+    1.3 b + 0.25 about centrelines 0, 3.5 m and 0; none on a straight-line scenario."""
+    from abs_cosim.measure import car_plots
+
+    b = 1.8
+    with build_system(load("car-lane-change-wet")) as system:
+        points = car_plots.cones(system, b)
+    assert len(points) == 2 * (4 + 6 + 4)
+    for x_from, x_to, centre, width in ((0.0, 15.0, 0.0, 1.1 * b + 0.25), (45.0, 70.0, 3.5, 1.2 * b + 0.25),
+                                        (95.0, 110.0, 0.0, 1.3 * b + 0.25)):
+        lane = points[(points[:, 0] >= x_from - 1e-9) & (points[:, 0] <= x_to + 1e-9)]
+        assert sorted(set(np.round(lane[:, 1], 12))) == pytest.approx([centre - width / 2, centre + width / 2], abs=1e-12)
+        assert np.diff(np.unique(lane[:, 0])).max() <= car_plots.CONE_SPACING
+    with build_system(load("car-split-mu")) as system:
+        assert car_plots.cones(system, b).shape == (0, 2)

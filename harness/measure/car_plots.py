@@ -1,7 +1,8 @@
 """Figures of a four-wheel car's run (issue 13 item 8): what a vehicle engineer looks at first.
 
 * ``top_view.png``  the path of the centre of gravity seen from above, the car's outline every 0.5 s
-  (shaded darker as time goes on), the road's patches under it coloured by their road factor theta
+  (shaded darker as time goes on), the road's patches under it coloured by their road factor theta, and
+  the cones of the ISO 3888-1 track where a steering driver follows it
 * ``dynamics.png``  speed, yaw rate, side slip and steering wheel angle against time
 * ``wheels.png``    the four wheels' braking slips and normal loads against time
 * ``top_view.gif``  (``animate``) the top view as a film, 10 frames per simulated second
@@ -15,7 +16,7 @@ from pathlib import Path
 import matplotlib
 import numpy as np
 
-from .car_metrics import steering_of
+from .car_metrics import driver_of, steering_of
 from ..system.roles import CORNERS, find
 
 matplotlib.use("Agg")  # as plots.py: files, no screen
@@ -23,6 +24,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 #: how often the top view draws the car's outline [s]
 OUTLINE_EVERY = 0.5
+#: the least distance between two time labels of the top view [m]
+LABEL_GAP = 4.0
 #: the body beyond the axles [m] (front and rear overhang) and beyond the wheels' centres (half a tire)
 OVERHANG, SIDE = 0.85, 0.15
 
@@ -81,16 +84,55 @@ def _draw_road(ax, patches) -> None:
         ax.fill([], [], color=cmap(0.15 + 0.6 * thetas.index(theta) / (len(thetas) - 1)), label=f"road θ = {theta:g}")
 
 
+#: the largest spacing of the cones drawn along a coned lane's edges [m] (each lane's ends always have one)
+CONE_SPACING = 5.0
+
+
+def cones(system, vehicle_width: float) -> np.ndarray:
+    """(X, Y) of the cones of the ISO 3888-1 track a steering driver follows (its lanes' edges, widths from
+    the vehicle width b: ``steering_driver.iso3888_lanes``), in the ground frame of the path's start pose;
+    an empty (0, 2) array if no driver follows that track."""
+    from abs_physics import steering_driver as sd
+    from abs_physics.registry import MODELS
+
+    driver = driver_of(system)
+    if driver is None or MODELS.get(driver.model) is not sd.SteeringDriver:
+        return np.zeros((0, 2))
+    model = sd.SteeringDriver.from_values(driver.effective_parameters())
+    route = model.route
+    if not model.closed_loop or route.kind != "iso3888-1":
+        return np.zeros((0, 2))
+    points = []
+    for x_from, x_to, centre, width in sd.iso3888_lanes(vehicle_width, route.offset):
+        xs = np.linspace(x_from, x_to, int(math.ceil((x_to - x_from) / CONE_SPACING)) + 1)
+        for edge in (centre - width / 2, centre + width / 2):
+            points += [(x, edge) for x in xs]
+    local = np.array(points)
+    c, s = math.cos(route.psi0), math.sin(route.psi0)
+    return np.column_stack([route.X0 + c * local[:, 0] - s * local[:, 1], route.Y0 + s * local[:, 0] + c * local[:, 1]])
+
+
+def _draw_cones(ax, system, half_width: float) -> None:
+    points = cones(system, 2.0 * half_width)
+    if len(points):
+        ax.plot(points[:, 0], points[:, 1], "^", color="darkorange", ms=4, ls="none",
+                label=f"ISO 3888-1 cones (lanes for a car {2 * half_width:.2f} m wide)")
+
+
 def top_view(result, system, path: Path) -> Path:
     fig, ax, t, X, Y, psi, p, half = _scene(result, system)
+    _draw_cones(ax, system, half)
     ax.plot(X, Y, color="k", lw=1.2, label="path of the centre of gravity")
     times = np.arange(t[0], t[-1] + 1e-9, OUTLINE_EVERY)
     greys = plt.cm.Reds(np.linspace(0.35, 0.95, max(len(times), 1)))
+    labelled = None  # where the last time label went: a car crawling to a stop would stack them
     for colour, when in zip(greys, times):
         i = min(int(np.searchsorted(t, when)), len(t) - 1)
         box = outline(X[i], Y[i], psi[i], p["lf"], p["lr"], half)
         ax.plot(box[:, 0], box[:, 1], color=colour, lw=1.0)
-        ax.annotate(f"{t[i]:.1f} s", (X[i], Y[i] + half + 0.3), fontsize=7, ha="center", color=colour)
+        if labelled is None or math.hypot(X[i] - labelled[0], Y[i] - labelled[1]) >= LABEL_GAP:
+            ax.annotate(f"{t[i]:.1f} s", (X[i], Y[i] + half + 0.3), fontsize=7, ha="center", color=colour)
+            labelled = (X[i], Y[i])
     ax.set_title(f"top view — {result.scenario} ({result.engine}); the car every {OUTLINE_EVERY:g} s", fontsize=10)
     ax.legend(fontsize=8, loc="best")
     fig.tight_layout()
@@ -152,6 +194,7 @@ def animate(result, system, path: Path) -> Path:
     from matplotlib.animation import FuncAnimation, PillowWriter
 
     fig, ax, t, X, Y, psi, p, half = _scene(result, system)
+    _draw_cones(ax, system, half)
     ax.plot(X, Y, color="0.8", lw=0.8)  # the whole path, faint: the frame does not jump
     trail, = ax.plot([], [], color="k", lw=1.2)
     body, = ax.plot([], [], color="tab:red", lw=1.5)

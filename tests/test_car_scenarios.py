@@ -157,6 +157,21 @@ def test_the_mu_split_yaw_agrees_with_the_reference_engine(built_fmus):
     assert co["car.X"][-1] == pytest.approx(ref["car.X"][-1], rel=1e-4)
 
 
+def test_the_straight_stop_agrees_with_the_reference_engine(built_fmus):
+    """car-straight-dry at 1 ms against the reference engine (Radau, rtol 1e-6): the stopping distance within
+    0.2 % (the issue's bound; measured 3.6e-5) and the stop time within 2 ms. The issue names car-split-mu, but
+    without ABS that car spins and does not stop in its 8 s (docs/car.md): its yaw is compared above, the
+    stop here."""
+    from abs_cosim import simulate
+
+    co = simulate("car-straight-dry")
+    ref = simulate("car-straight-dry", engine="reference", relative_tolerance=1e-6)
+    assert co.metrics["stopped"] and ref.metrics["stopped"]
+    assert co.metrics["stopping_distance_m"] == pytest.approx(ref.metrics["stopping_distance_m"], rel=2e-3)
+    assert abs(co.metrics["stopping_distance_m"] / ref.metrics["stopping_distance_m"] - 1) < 1e-4  # what it is
+    assert co.metrics["stop_time_s"] == pytest.approx(ref.metrics["stop_time_s"], abs=2e-3)
+
+
 def test_run_with_a_controller_at_every_wheel(built_fmus, tmp_path, capsys):
     """`run --controller pi` puts the PI controller at each of the four wheels: no wheel locks and the car stops
     shorter than without ABS (45.7 m against 51.0 m from 100 km/h on dry asphalt)."""

@@ -47,10 +47,16 @@ class Reference:
             self.offsets[name] = slice(offset, offset + model.n)
             offset += model.n
         self.n = offset
+        self._fans = {}  # (component, output) -> [(component, input)] it feeds
+        for c in self.system.connections:
+            self._fans.setdefault((c.src, c.output), []).append((c.dst, c.input))
+        self._held = {}
+        self._loop_terms = {}  # id(LoopGroup) -> what its Jacobian sums (``_loop_jacobian``), or False
 
     # --------------------------------------------------------------- signals
     def _evaluate(self, t: float, y: np.ndarray) -> dict:
         """Set every model's inputs from the outputs they are connected to, in dependency order."""
+        self._held = {}  # component -> its outputs at (t, y) and the inputs it holds (``_output``)
         for item in self.system.propagation:
             if not isinstance(item, LoopGroup):
                 self._pass(item, t, y)
@@ -64,20 +70,60 @@ class Reference:
 
             start = np.array([self._output(node, t, y) for node in nodes])
             try:
-                solution = loops.solve(G, start, tol=1e-13)
+                solution = loops.solve(G, start, tol=1e-13, jacobian=self._loop_jacobian(item, t, y))
             except loops.LoopError as err:
                 raise SimulationError(f"reference: algebraic loop at t = {t:g} s {err}") from None
             for node, value in zip(nodes, solution):
                 self._set_from(node, value)
         return self.inputs
 
+    def _loop_jacobian(self, loop: LoopGroup, t: float, y: np.ndarray):
+        """dG/dx of a loop from its models' ``partials`` (as ``loop_jacobian`` builds it from the FMUs'
+        directional derivatives), at the inputs G last set; None where a model of the loop has none (the
+        solver then differences G: one evaluation per unknown, twelve on a four-wheel car)."""
+        terms = self._loop_terms.get(id(loop))
+        if terms is None:
+            index = {node: j for j, node in enumerate(loop.outputs)}
+            terms = [(comp, output, [(c.input, index[(c.src, c.output)]) for c in self.system.connections
+                                     if c.dst == comp and (c.src, c.output) in index])
+                     for comp, output in loop.outputs]
+            if any(self.models[comp].partials is None for comp, _ in loop.outputs):
+                terms = False
+            self._loop_terms[id(loop)] = terms
+        if terms is False:
+            return None
+
+        def jacobian():
+            rows, partials = [], {}
+            for comp, output, feeds in terms:
+                p = partials.get(comp)
+                if p is None:
+                    outputs = self._held.get(comp)
+                    p = partials[comp] = self.models[comp].partials(t, y[self.offsets[comp]], self.inputs[comp],
+                                                                    self.discrete[comp], outputs)
+                row = [0.0] * len(terms)
+                slopes = p.get(output, {})
+                for name, j in feeds:
+                    row[j] += slopes.get(name, 0.0)
+                rows.append(row)
+            return rows
+
+        return jacobian
+
     def _output(self, node, t, y) -> float:
+        """One output at (t, y) and the inputs held. A model computes all its outputs at once (a car: forty
+        of them), so they are kept until one of its inputs changes (``_set_from``) or (t, y) does."""
         comp, output = node
-        return self.models[comp].outputs(t, y[self.offsets[comp]], self.inputs[comp], self.discrete[comp])[output]
+        outputs = self._held.get(comp)
+        if outputs is None:
+            outputs = self.models[comp].outputs(t, y[self.offsets[comp]], self.inputs[comp], self.discrete[comp])
+            self._held[comp] = outputs
+        return outputs[output]
 
     def _set_from(self, node, value) -> None:
-        for c in self.system.connections_from(*node):
-            self.inputs[c.dst][c.input] = value
+        for dst, name in self._fans.get(node, ()):
+            self.inputs[dst][name] = value
+            self._held.pop(dst, None)
 
     def _pass(self, node, t, y) -> None:
         self._set_from(node, self._output(node, t, y))

@@ -142,14 +142,26 @@ def test_animate_needs_a_car(built_fmus, tmp_path, capsys):
 
 
 # ------------------------------------------------------- against the reference
-def test_the_mu_split_yaw_agrees_with_the_reference_engine(built_fmus):
+def _with_car(name: str, car: str):
+    """The shipped scenario with its car's FMU replaced (the shipped one is TwoAxleCarLagged)."""
+    sc = load(name)
+    sc.components["car"].fmu = car
+    return sc
+
+
+#: both cars: the lagged one the scenarios ship, and the quasi-static one whose loop the master solves
+CARS = ("TwoAxleCarLagged", "TwoAxleCar")
+
+
+@pytest.mark.parametrize("car", CARS)
+def test_the_mu_split_yaw_agrees_with_the_reference_engine(built_fmus, car):
     """car-split-mu at 1 ms against the same physics as one stiff ODE (Radau, rtol 1e-6: it moves psi(1 s) by
-    1e-7 against rtol 1e-9): the yaw angle at 1 s within 2 % (the issue's bound; measured 2.5e-4), the car
-    yawing left, to the dry side (ISO 8855)."""
+    1e-7 against rtol 1e-9): the yaw angle at 1 s within 2 % (the issue's bound; measured 2.5e-4 on either
+    car), the car yawing left, to the dry side (ISO 8855)."""
     from abs_cosim import simulate
 
-    co = simulate("car-split-mu", stop_time=1.0)
-    ref = simulate("car-split-mu", engine="reference", stop_time=1.0, relative_tolerance=1e-6)
+    co = simulate(_with_car("car-split-mu", car), stop_time=1.0)
+    ref = simulate(_with_car("car-split-mu", car), engine="reference", stop_time=1.0, relative_tolerance=1e-6)
     assert co.time[-1] == pytest.approx(1.0) and ref.time[-1] == pytest.approx(1.0)
     psi_co, psi_ref = co["car.psi"][-1], ref["car.psi"][-1]
     assert psi_ref > 0.3  # a real yaw to the left: 35 degrees in the first second without a driver
@@ -157,15 +169,16 @@ def test_the_mu_split_yaw_agrees_with_the_reference_engine(built_fmus):
     assert co["car.X"][-1] == pytest.approx(ref["car.X"][-1], rel=1e-4)
 
 
-def test_the_straight_stop_agrees_with_the_reference_engine(built_fmus):
+@pytest.mark.parametrize("car", CARS)
+def test_the_straight_stop_agrees_with_the_reference_engine(built_fmus, car):
     """car-straight-dry at 1 ms against the reference engine (Radau, rtol 1e-6): the stopping distance within
     0.2 % (the issue's bound; measured 3.6e-5) and the stop time within 2 ms. The issue names car-split-mu, but
     without ABS that car spins and does not stop in its 8 s (docs/car.md): its yaw is compared above, the
     stop here."""
     from abs_cosim import simulate
 
-    co = simulate("car-straight-dry")
-    ref = simulate("car-straight-dry", engine="reference", relative_tolerance=1e-6)
+    co = simulate(_with_car("car-straight-dry", car))
+    ref = simulate(_with_car("car-straight-dry", car), engine="reference", relative_tolerance=1e-6)
     assert co.metrics["stopped"] and ref.metrics["stopped"]
     assert co.metrics["stopping_distance_m"] == pytest.approx(ref.metrics["stopping_distance_m"], rel=2e-3)
     assert abs(co.metrics["stopping_distance_m"] / ref.metrics["stopping_distance_m"] - 1) < 1e-4  # what it is

@@ -60,6 +60,7 @@ PARTS = (
          [("studies/open_loop_narrative.py", [], [])]),
     Part("robustness", "Robustness: road belief, changing road, actuator lag", "robustness.md",
          [("studies/robustness.py", [], [])]),
+    Part("car", "The four-wheel car", "car.md", [("studies/car.py", [], [])]),
     Part("importers", "The FMUs in other importers", "importers.md", [("studies/importers.py", [], [])]),
     Part("sweeps", "Sweeps", "sweeps.md", [("studies/sweeps.py", [], [])]),
     # every option a quick run reduces is also given explicitly for the full run: the report labels the
@@ -80,6 +81,7 @@ PARTS = (
                                        "3.5", "--corners", "1", "2", "4", "8"],
          ["--cells", "10", "40", "200", "--times", "0.5", "2", "--corners", "1", "4"]),
         ("benchmarks/loop_evaluations.py", [], []),  # thesis-smc's µs a step: an issue 12 goal
+        ("benchmarks/car.py", ["--horizon", "2", "--repeat", "3"], ["--horizon", "0.5", "--repeat", "1"]),  # issue 13's
         ("benchmarks/summary.py", [], []),     # the goals and the sentences with numbers, from the tables above
     ]),
 )

@@ -29,6 +29,8 @@ GOAL_MEMORY_GROWTH = 1.0        # ... read as: at most 1 MiB per 100 cases per w
 # the goals issue 12 added
 GOAL_PANIC_DRY_US = 100.0       # panic-dry stepping at most 100 µs a step (our master, Gauss-Seidel)
 GOAL_THESIS_SMC_US = 40.0       # thesis-smc (4 FMUs, lumped tire) at most 40 µs a step
+# the goal issue 13 added
+GOAL_CAR_S_PER_S = 1.0          # car-split-mu (about 20 FMUs) at 1 ms: wall seconds per simulated second
 
 
 def number(cell: str) -> float:
@@ -90,6 +92,15 @@ def thesis_smc_us(page: Path) -> float | None:
     return number(found[0]["µs a step (calls timed)"]) if found else None
 
 
+def car_s_per_s(page: Path) -> tuple[float, float] | None:
+    """(lagged, quasi-static) wall seconds per simulated second of car-split-mu, from the car table."""
+    t = tables(page, "car", 1)
+    found = {r["car"].strip("`"): number(r["wall s per simulated s"]) for r in t[0]} if t else {}
+    if "TwoAxleCarLagged" not in found or "TwoAxleCar" not in found:
+        return None
+    return found["TwoAxleCarLagged"], found["TwoAxleCar"]
+
+
 def goals(e: dict | None, s: dict | None, page: Path) -> str:
     lines = ["| goal | measured in this run | |", "|---|---|---|"]
     if e is None:
@@ -123,6 +134,16 @@ def goals(e: dict | None, s: dict | None, page: Path) -> str:
         lines.append(f"| thesis-smc ≤ {GOAL_THESIS_SMC_US:g} µs a step (issue 12) | {smc:.0f} µs (every FMI call timed: "
                      "a little above the untimed cost) | "
                      + verdict(smc <= GOAL_THESIS_SMC_US, f"by a factor {smc / GOAL_THESIS_SMC_US:.1f}") + " |")
+    car = car_s_per_s(page)
+    if car is None:
+        lines.append(f"| car-split-mu at 1 ms in ≤ {GOAL_CAR_S_PER_S:g} s of wall time per simulated s (issue 13) | "
+                     "not measured (no car table) | — |")
+    else:
+        lagged, quasi = car
+        lines.append(f"| car-split-mu at 1 ms in ≤ {GOAL_CAR_S_PER_S:g} s of wall time per simulated s (issue 13) | "
+                     f"{lagged:.2f} s/s with the shipped `TwoAxleCarLagged` ({quasi:.2f} with the quasi-static "
+                     "`TwoAxleCar`) | " + verdict(lagged <= GOAL_CAR_S_PER_S, f"by a factor {lagged / GOAL_CAR_S_PER_S:.1f}")
+                     + " |")
     if s is None:
         lines.append("| parallel efficiency; flat memory | not measured (no sweep-scaling tables) | — |")
     else:

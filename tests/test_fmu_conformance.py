@@ -51,7 +51,8 @@ LUGRE_PLANAR = {"Fy": ["Fz", "omega", "theta", "v", "vy"], "Mz": []}
     ("LuGreDistributedTire", ["Fz", "omega", "theta", "v", "vy"], ["omega", "theta", "v", "vy"], LUGRE_PLANAR),
     ("LuGreSteadyTire", ["Fz", "omega", "theta", "v", "vy"], ["omega", "theta", "v", "vy"], LUGRE_PLANAR),
     ("LuGre2DTire", ["Fz", "omega", "theta", "v", "vy"], ["omega", "theta", "v", "vy"], LUGRE_PLANAR),
-    ("MagicFormulaTire", ["Fz", "omega", "theta", "v"], ["Fz", "omega", "theta", "v"],
+    # combined slip by normalised slips: the brake force reads the slip angle, so vy
+    ("MagicFormulaTire", ["Fz", "omega", "theta", "v", "vy"], ["Fz", "omega", "theta", "v", "vy"],
      {"Fy": ["Fz", "omega", "theta", "v", "vy"], "Mz": ["Fz", "omega", "theta", "v", "vy"]}),
 ])
 def test_output_dependencies_are_declared(built_fmus, model, fx, mu, lateral):

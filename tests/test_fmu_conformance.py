@@ -79,6 +79,10 @@ PORT_UNITS = {
                    "delta_sw": "rad", "delta_f": "rad", "v": "m/s", "vx": "m/s", "vy": "m/s", "r": "rad/s",
                    "X": "m", "Y": "m", "psi": "rad", "ax": "m/s2", "ay": "m/s2", "beta": "rad", "distance": "m"},
     "BrakeActuator": {"Tb_cmd": "N.m", "Tb_driver": "N.m", "Tb": "N.m", "p": "bar"},
+    "BrakeCoordinator": {**{f"{name}_{c}": unit for c in ("fl", "fr", "rl", "rr") for name, unit in (
+                             ("Tb_cmd", "N.m"), ("v", "m/s"), ("omega", "rad/s"), ("Tb_cmd_out", "N.m"))},
+                         "v_front": "m/s", "omega_front": "rad/s", "v_rear": "m/s", "omega_rear": "rad/s",
+                         "braking_time": "s"},
     "Road": {"x": "m", "theta": "1"},
     "TwoAxleCarLagged": None,  # TwoAxleCar's (below)
     "Driver": {"Tb_driver": "N.m"},

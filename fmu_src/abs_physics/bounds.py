@@ -160,6 +160,11 @@ PARAMETERS: dict[str, Bound] = {
     "slow_dump": Bound(0.0, 1e6, lo_open=True),  # bar/s
     "fast_dump": Bound(0.0, 1e6),  # bar/s
     "demand_share": Bound(0.0, 10.0),  # 1
+    # the brake coordinator
+    "ymb_initial": Bound(0.0, 1e6),  # N.m
+    "ymb_rate": Bound(0.0, 1e8),  # N.m/s
+    "ymb_hold": Bound(0.0, 1e4),  # s
+    "ymb_threshold": Bound(0.0, 1e6),  # N.m
     # the driver
     "t_start": Bound(0.0, 1e4),  # s
     "level": Bound(0.0, 1e6),  # N.m

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from .actuator import BrakeActuator
 from .bang_bang import BangBangABS
+from .brake_coordinator import BrakeCoordinator
 from .driver import Driver
 from .lugre_2d import LuGre2DTire
 from .lugre_distributed import LuGreDistributedTire
@@ -33,6 +34,7 @@ MODELS: dict[str, type[Model]] = {m.MODEL: m for m in (
     SteeringDriver,
     Road,
     BrakeActuator,
+    BrakeCoordinator,
     QuarterCar,
     TwoAxleCar,
     TwoAxleCarLagged,

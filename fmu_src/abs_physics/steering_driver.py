@@ -305,6 +305,13 @@ class SteeringDriver(Model):
         route = Path(p.path, p.path_X0, p.path_Y0, p.path_psi0, p.path_radius, p.dlc_offset)
         return cls(p, route, times, torques, X_brake)
 
+    def coned_lanes(self, vehicle_width: float) -> list[tuple[float, float, float, float]]:
+        """The ISO 3888-1 track's coned lanes (x_from, x_to, centre y, width) in its path frame
+        (``iso3888_lanes`` with this driver's offset) if it follows that track in closed loop, else []."""
+        if not self.closed_loop or self.route.kind != "iso3888-1":
+            return []
+        return list(iso3888_lanes(vehicle_width, self.route.offset))
+
     # the state layout: [delta_sw] in closed loop, then [brake clock] with a position trigger
     @property
     def closed_loop(self) -> bool:

@@ -90,20 +90,20 @@ CONE_SPACING = 5.0
 
 def cones(system, vehicle_width: float) -> np.ndarray:
     """(X, Y) of the cones of the ISO 3888-1 track a steering driver follows (its lanes' edges, widths from
-    the vehicle width b: ``steering_driver.iso3888_lanes``), in the ground frame of the path's start pose;
+    the vehicle width b: ``SteeringDriver.coned_lanes``), in the ground frame of the path's start pose;
     an empty (0, 2) array if no driver follows that track."""
-    from abs_physics import steering_driver as sd
     from abs_physics.registry import MODELS
 
     driver = driver_of(system)
-    if driver is None or MODELS.get(driver.model) is not sd.SteeringDriver:
+    physics = MODELS.get(driver.model) if driver is not None else None
+    if physics is None or not hasattr(physics, "coned_lanes"):
         return np.zeros((0, 2))
-    model = sd.SteeringDriver.from_values(driver.effective_parameters())
-    route = model.route
-    if not model.closed_loop or route.kind != "iso3888-1":
+    model = physics.from_values(driver.effective_parameters())
+    lanes, route = model.coned_lanes(vehicle_width), model.route
+    if not lanes:
         return np.zeros((0, 2))
     points = []
-    for x_from, x_to, centre, width in sd.iso3888_lanes(vehicle_width, route.offset):
+    for x_from, x_to, centre, width in lanes:
         xs = np.linspace(x_from, x_to, int(math.ceil((x_to - x_from) / CONE_SPACING)) + 1)
         for edge in (centre - width / 2, centre + width / 2):
             points += [(x, edge) for x in xs]

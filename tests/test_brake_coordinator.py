@@ -61,7 +61,8 @@ def test_equal_commands_pass_unchanged_whatever_the_strategy(strategy, ymb):
 
 
 def test_the_yaw_moment_delay_follows_its_closed_form_through_a_stop():
-    """Constant mu-split commands from t = 0, stepped at 1 ms: the front high wheel gets the low one's
+    """Constant mu-split commands from t = 0 (differing from the start), stepped at 1 ms: the front high wheel
+    gets the low one's
     300 N m plus D = 300 N m for the 0.1 s hold, then 2000 N m/s more, until the 2100 N m difference is
     reached at tau = 0.1 + 1800 / 2000 = 0.9 s; the low wheel and the rear are never touched."""
     m = coordinator(strategy="individual", ymb=True)
@@ -78,11 +79,12 @@ def test_the_yaw_moment_delay_follows_its_closed_form_through_a_stop():
     assert o["mode"] == 0  # at 1.2 s the difference is allowed in full
 
 
-def test_the_delay_clock_runs_only_while_the_driver_brakes():
+def test_the_delay_clock_runs_only_while_the_front_commands_differ():
     m = coordinator(ymb=True, ymb_threshold=10.0)
-    assert m.step(0.0, 0.5, [0.2], {**ZERO, "Tb_cmd_fl": 5.0, "Tb_cmd_fr": 9.0}) == [0.2]
-    assert m.step(0.0, 0.5, [0.2], {**ZERO, "Tb_cmd_fr": 11.0}) == [0.7]
-    assert m.derivatives(0.0, [0.0], {**ZERO, "Tb_cmd_fl": 11.0}) == [1.0]
+    assert m.step(0.0, 0.5, [0.2], {**ZERO, "Tb_cmd_fl": 2000.0, "Tb_cmd_fr": 1991.0}) == [0.2]
+    assert m.step(0.0, 0.5, [0.2], {**ZERO, "Tb_cmd_fl": 2000.0, "Tb_cmd_fr": 1989.0}) == [0.7]
+    assert m.derivatives(0.0, [0.0], {**ZERO, "Tb_cmd_fr": 11.0}) == [1.0]
+    assert m.derivatives(0.0, [0.3], {**ZERO}) == [0.0]  # equal again: the clock holds, never resets
 
 
 def test_the_axles_worse_wheel_is_the_one_with_the_larger_braking_slip():

@@ -63,7 +63,7 @@ class BrakeCoordinator(ModelSlave):
         Var("omega_rear", "output", unit="rad/s", depends=("v_rl", "omega_rl", "v_rr", "omega_rr"),
             description="wheel speed of the rear wheel with the larger braking slip"),
         Var("braking_time", "output", unit="s", depends=(),
-            description="how long either front command has been above ymb_threshold (the delay's clock)"),
+            description="how long the front commands have differed by more than ymb_threshold (the delay's clock)"),
         Var("strategy", "parameter", type="String", choices=tuple(bc.STRATEGIES), start=_D["strategy"],
             description="individual, select-low, select-high (both axles), or individual-front-select-low-rear"),
         Var("front_axle", "parameter", type="String", choices=("", *bc.AXLE_STRATEGIES), start=_D["front_axle"],
@@ -79,7 +79,7 @@ class BrakeCoordinator(ModelSlave):
         Var("ymb_hold", "parameter", start=_D["ymb_hold"], unit="s",
             description="braking time before the allowed difference starts to grow"),
         Var("ymb_threshold", "parameter", start=_D["ymb_threshold"], unit="N.m",
-            description="a front command above this counts as braking (starts the delay's clock)"),
+            description="front commands differing by more than this run the delay's clock"),
         Var("R", "parameter", start=_D["R"], unit="m", description="wheel radius, for the braking slips"),
         Var("v_eps", "parameter", start=_D["v_eps"], unit="m/s", description="speed floor of the slip denominator"),
     )

@@ -18,9 +18,10 @@ slowly. With ``ymb`` on, the front difference may not exceed
 
     D(tau) = ymb_initial + ymb_rate max(0, tau - ymb_hold)
 
-where tau is how long the driver has braked (the time either front command has been above
-``ymb_threshold``; the coordinator's one state, d tau/dt = 1 while braking, 0 otherwise): the wheel with the
-larger command gets at most the other's plus D. The low wheel is never touched, so the delay only ever
+where tau is how long the front commands have differed (by more than ``ymb_threshold``: the clock starts at
+the low-mu wheel's first pressure reduction, as production systems start the delay there; the coordinator's
+one state, d tau/dt = 1 while they differ, 0 otherwise, never reset): the wheel with the larger command gets
+at most the other's plus D. The low wheel is never touched, so the delay only ever
 takes brake torque away, and on a uniform road (equal commands) it does nothing.
 
 The axle's worse wheel, for one controller per axle (the thesis's other option, Ch. 6.2): ``worse`` gives
@@ -90,7 +91,7 @@ def worse(v_left: float, omega_left: float, v_right: float, omega_right: float, 
 
 @dataclass(frozen=True)
 class BrakeCoordinator(Model):
-    """Per-axle strategies and the front yaw-moment build-up delay; state: tau, how long the driver brakes."""
+    """Per-axle strategies and the front yaw-moment build-up delay; state: tau, how long the fronts differed."""
 
     MODEL = "BrakeCoordinator"
     ROLE = "coordinator"
@@ -124,11 +125,11 @@ class BrakeCoordinator(Model):
                    require_range("v_eps", values["v_eps"], 0.0, None, lo_open=True))
 
     def braking(self, u) -> bool:
-        """Whether the driver brakes now (either front command above the threshold): tau runs."""
-        return max(u["Tb_cmd_fl"], u["Tb_cmd_fr"]) > self.ymb_threshold
+        """Whether the front commands differ now (by more than the threshold): tau runs."""
+        return abs(u["Tb_cmd_fl"] - u["Tb_cmd_fr"]) > self.ymb_threshold
 
     def commands(self, tau: float, u) -> tuple[float, ...]:
-        """The four torque commands to the actuators after braking for tau."""
+        """The four torque commands to the actuators after the front commands differed for tau."""
         fl, fr = axle(u["Tb_cmd_fl"], u["Tb_cmd_fr"], self.front)
         rl, rr = axle(u["Tb_cmd_rl"], u["Tb_cmd_rr"], self.rear)
         if self.ymb:
@@ -161,8 +162,8 @@ class BrakeCoordinator(Model):
         return [x[0] + h if self.braking(u) else x[0]]
 
     def events(self):
-        """The reference engine restarts where the driver starts or stops braking (tau's rate jumps) and
+        """The reference engine restarts where the front commands start or stop differing (tau's rate jumps) and
         where the delay's hold ends (D's kink)."""
-        return [Event("braking", lambda t, x, u, d: max(u["Tb_cmd_fl"], u["Tb_cmd_fr"]) - self.ymb_threshold, 0,
+        return [Event("split", lambda t, x, u, d: abs(u["Tb_cmd_fl"] - u["Tb_cmd_fr"]) - self.ymb_threshold, 0,
                       unchanged),
                 Event("ymb-hold", lambda t, x, u, d: x[0] - self.ymb_hold, 1, unchanged)]

@@ -90,3 +90,81 @@ def with_controller_per_wheel(scenario: Scenario, system, spec, modulating: bool
         sc.open_inputs += [f"abs_{corner}.{n}" for corner in CORNERS for n in inputs
                            if (f"abs_{corner}", n) not in fed and n not in sc.components[f"abs_{corner}"].parameters]
     return sc
+
+
+#: the coordinator's name in a scenario (``with_strategy``)
+COORDINATOR = "coord"
+#: what ``with_strategy`` offers: the coordinator's strategies, and one controller per axle
+STRATEGY_CHOICES = ("individual", "select-low", "select-high", "individual-front-select-low-rear", "per-axle")
+
+
+def with_strategy(scenario: Scenario, strategy: str, ymb: bool = False) -> Scenario:
+    """A copy of a car scenario with a controller at every wheel (``with_controller_per_wheel``) whose
+    commands go through a BrakeCoordinator (issue 14 item 1) with ``strategy`` (one of its strategies),
+    the yaw-moment build-up delay on if ``ymb``; or, for "per-axle", one controller per axle (``abs_fl``
+    and ``abs_rl``, renamed ``abs_front`` and ``abs_rear``) reading its axle's worse wheel from the
+    coordinator and braking both of the axle's wheels."""
+    if strategy not in STRATEGY_CHOICES:
+        from abs_physics.errors import ParameterError
+
+        raise ParameterError("strategy", strategy, ", ".join(STRATEGY_CHOICES), problem="is not known")
+    controllers = {corner: f"abs_{corner}" for corner in CORNERS}
+    if not all(name in scenario.components for name in controllers.values()):
+        raise ScenarioError(f"scenario {scenario.name} has no controller at every wheel (abs_fl ... abs_rr) for "
+                            f"a strategy to coordinate: choose a controller too")
+    sc = scenario.copy()
+    sc.name = f"{scenario.name}+{strategy}" + ("+ymb" if ymb else "")
+    if COORDINATOR in sc.components:
+        raise ScenarioError(f"scenario {scenario.name} already has a component {COORDINATOR}")
+    commands = {c.src: c for c in sc.connections if c.src in controllers.values() and c.output in ("Tb_cmd", "valve")}
+    car = next(c.src for c in sc.connections if c.dst == "abs_fl" and c.input == "omega")
+    params = {"ymb": ymb, "R": f"@{car}.R"}
+    if strategy != "per-axle":
+        params["strategy"] = strategy
+    sc.components[COORDINATOR] = ComponentSpec(COORDINATOR, "BrakeCoordinator", params)
+    kept = [c for c in sc.connections if c.src not in commands]
+    wires = []
+    for corner, name in controllers.items():
+        out = commands[name]
+        channel = "Tb_cmd" if out.output == "Tb_cmd" else "valve"
+        wires += [Connection(name, out.output, COORDINATOR, f"{channel}_{corner}"),
+                  Connection(COORDINATOR, f"{channel}_out_{corner}", out.dst, out.input)]
+    if strategy == "per-axle":
+        kept, wires = _per_axle(sc, kept, commands, car)
+    sc.connections = kept + wires
+    return sc
+
+
+def _per_axle(sc: Scenario, kept: list, commands: dict, car: str) -> tuple[list, list]:
+    """One controller per axle: abs_fl / abs_rl become abs_front / abs_rear and read the axle's worse wheel
+    (the coordinator's v_front, omega_front, ...); abs_fr and abs_rr go; each command brakes both wheels."""
+    wires = []
+    for axle, (left, right) in (("front", ("fl", "fr")), ("rear", ("rl", "rr"))):
+        old, gone, name = f"abs_{left}", f"abs_{right}", f"abs_{axle}"
+        spec = sc.components.pop(old)
+        sc.components.pop(gone)
+        sc.components[name] = ComponentSpec(name, spec.fmu, spec.parameters, spec.step_multiple, spec.step)
+        for corner in (left, right):
+            wires += [Connection(car, f"vx_{corner}", COORDINATOR, f"v_{corner}"),
+                      Connection(car, f"omega_{corner}", COORDINATOR, f"omega_{corner}")]
+        moved = []
+        for c in kept:
+            if c.dst == gone or c.src == gone:
+                continue  # the right wheel's controller and its feeds
+            if c.dst == old:  # the axle controller reads the worse wheel where it read its own
+                src, output = (COORDINATOR, f"omega_{axle}") if c.input == "omega" else \
+                    (COORDINATOR, f"v_{axle}") if c.input == "v" else (c.src, c.output)
+                moved.append(Connection(src, output, name, c.input))
+            else:
+                moved.append(c)
+        kept = moved
+        out = commands[old]
+        for corner in (left, right):
+            dst = commands[f"abs_{corner}"]
+            wires.append(Connection(name, out.output, dst.dst, dst.input))
+    if sc.open_inputs is not None:
+        sc.open_inputs = [s for s in sc.open_inputs
+                          if s.split(".", 1)[0] not in ("abs_fl", "abs_fr", "abs_rl", "abs_rr")] + \
+                         [s.replace("abs_fl.", "abs_front.").replace("abs_rl.", "abs_rear.") for s in sc.open_inputs
+                          if s.split(".", 1)[0] in ("abs_fl", "abs_rl")]
+    return kept, wires

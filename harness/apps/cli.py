@@ -228,13 +228,21 @@ def _run(args) -> int:
     from ..system.assembly import build_system
 
     name = args.scenario
-    suffix = ("" if args.controller is None else f"+{args.controller}") + ("" if args.engine == "cosim" else f"-{args.engine}")
+    suffix = ("" if args.controller is None else f"+{args.controller}") \
+        + ("" if args.strategy is None else f"+{args.strategy}") + ("+ymb" if args.ymb else "") \
+        + ("" if args.engine == "cosim" else f"-{args.engine}")
     out = args.out or Path("results") / (Path(name).stem + suffix)
+    if (args.strategy is not None or args.ymb) and args.controller in (None, "none"):
+        raise UsageError("--strategy and --ymb coordinate the wheels' ABS controllers: give --controller NAME too")
     sc = prepare(name, step_size=args.step, stop_time=args.stop_time, algorithm=args.algorithm)
     if args.controller is not None:  # swapped in (a four-wheel car: one per wheel)
         from ..analysis.controllers import with_controller
 
         sc = with_controller(sc, args.controller)
+    if args.strategy is not None or args.ymb:  # a brake coordinator between the controllers and the brakes
+        from ..analysis.car_controllers import with_strategy
+
+        sc = with_strategy(sc, args.strategy or "individual", ymb=args.ymb)
     with build_system(sc) as system:
         if args.animate:
             from ..system.roles import find
@@ -548,6 +556,7 @@ def make_parser() -> argparse.ArgumentParser:
     from . import report
     from ..build.builder import add_arguments as add_build_arguments
     from ..conformance.checks import CHECKS
+    from ..analysis.car_controllers import STRATEGY_CHOICES
     from ..analysis.controllers import CONTROLLERS
     from ..measure.mu_slip import TABLE_4_3_SPEEDS, TIRES
     from ..system.scenario import ALGORITHMS
@@ -588,6 +597,11 @@ def make_parser() -> argparse.ArgumentParser:
                                                            "(a four-wheel car's scenario)")
     p.add_argument("--controller", type=checked("controller", _swapped_controller), metavar=one_of(CONTROLLERS),
                    help="swap this ABS controller in (a four-wheel car: one instance at every wheel)")
+    p.add_argument("--strategy", type=choice("strategy", STRATEGY_CHOICES), metavar=one_of(STRATEGY_CHOICES),
+                   help="a four-wheel car: the controllers' commands through a BrakeCoordinator with this "
+                        "strategy, or one controller per axle (per-axle); needs --controller")
+    p.add_argument("--ymb", action="store_true",
+                   help="the coordinator's yaw-moment build-up delay on the front axle (with --controller)")
     p.set_defaults(run=_run)
 
     controllers = ("scenario", *CONTROLLERS)

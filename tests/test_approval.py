@@ -1,0 +1,64 @@
+"""Type-approval criteria (issue 14 item 3), each on a hand-made trace whose value is known."""
+
+import math
+
+import numpy as np
+import pytest
+
+from abs_cosim.measure import approval
+
+
+def test_the_braking_rate_of_a_constant_deceleration_is_that_deceleration_in_g():
+    """v = 27.78 - a t with a = 7.0 m/s2: 40 -> 20 km/h takes (5.556 m/s) / a, so z = a / g exactly."""
+    t = np.arange(0.0, 4.0, 1e-3)
+    v = np.maximum(27.78 - 7.0 * t, 0.0)
+    assert approval.braking_rate(t, v) == pytest.approx(7.0 / approval.G, rel=1e-9)
+    assert approval.braking_rate(t, np.full_like(t, 10.0)) is None  # starts below 40 km/h
+    assert approval.braking_rate(t, np.maximum(27.78 - 2.0 * t, 8.0)) is None  # never down to 20 km/h
+
+
+@pytest.mark.parametrize("z_al, k_m, eps, passed", [(0.70, 0.80, 0.875, True), (0.50, 0.80, 0.625, False),
+                                                    (0.84, 0.80, 1.05, True), (None, 0.80, None, None)])
+def test_adhesion_utilisation_is_z_al_over_k_m_and_passes_at_three_quarters(z_al, k_m, eps, passed):
+    c = approval.adhesion_utilisation(z_al, k_m)
+    assert (c.value == pytest.approx(eps) if eps is not None else c.value is None) and c.passed is passed
+    assert c.limit == 0.75
+
+
+def test_the_longest_lock_counts_only_above_15_kmh_and_only_unbroken():
+    """A wheel locked from 1.0 to 1.3 s (0.3 s) and again from 2.0 s to the stop; the car falls below
+    15 km/h at 2.2 s, so the second lock counts 0.2 s; a 40 ms lock of another wheel is shorter."""
+    h = 1e-3
+    t = np.arange(0.0, 3.0, h)
+    v = 20.0 - (20.0 - 15.0 / 3.6) * t / 2.2  # 15 km/h at 2.2 s
+    fl = np.where(((t >= 1.0) & (t < 1.3)) | (t >= 2.0), 1.0, 0.1)
+    rr = np.where((t >= 0.5) & (t < 0.54), 1.0, 0.1)
+    assert approval.longest_lock_above(t, v, {"fl": fl, "rr": rr}) == pytest.approx(0.3, abs=1.5 * h)
+    assert approval.longest_lock_above(t, v, {"fl": np.where(t >= 2.0, 1.0, 0.1)}) == pytest.approx(0.2, abs=1.5 * h)
+    short = approval.no_lock(t, v, {"rr": rr})
+    assert short.passed and short.value == pytest.approx(0.04, abs=1.5 * h)
+    assert not approval.no_lock(t, v, {"fl": fl}).passed
+
+
+def test_the_steering_corrections_are_the_largest_angles_in_and_after_the_first_2_s():
+    t = np.arange(0.0, 6.0, 1e-3)
+    delta = np.radians(np.where(t < 1.5, 100.0 * np.sin(2 * math.pi * t), -250.0 * (t > 4.0)))
+    early, overall = approval.steering_corrections(t, delta, onset=0.5)
+    assert early == pytest.approx(100.0, rel=1e-6) and overall == pytest.approx(250.0)
+    first, total = approval.steering(t, delta, onset=0.5)
+    assert first.passed and not total.passed and (first.limit, total.limit) == (120.0, 240.0)
+
+
+def test_the_lane_excursion_of_a_car_offset_and_yawed():
+    """A 4.5 m long, 1.8 m wide body (2.5 m ahead of its reference point, 2.0 behind) 0.4 m left of the
+    line and yawed 10 deg: its front-left corner is 0.4 + 2.5 sin(10 deg) + 0.9 cos(10 deg) from the line."""
+    psi = math.radians(10.0)
+    far = approval.lane_excursion([0.0, 5.0], [0.0, 0.4], [0.0, psi], 2.5, 2.0, 0.9)
+    assert far == pytest.approx(0.4 + 2.5 * math.sin(psi) + 0.9 * math.cos(psi), rel=1e-12)
+    lane = approval.in_lane([0.0, 5.0], [0.0, 0.4], [0.0, psi], 2.5, 2.0, 0.9)
+    assert lane.limit == 1.75 and lane.passed == (far <= 1.75)
+    # the lane's line need not be the X axis: the same car about a line at 30 deg through (1, 2)
+    line = (1.0, 2.0, math.radians(30.0))
+    c, s = math.cos(line[2]), math.sin(line[2])
+    X, Y = 1.0 + 5.0 * c - 0.4 * s, 2.0 + 5.0 * s + 0.4 * c
+    assert approval.lane_excursion([X], [Y], [line[2] + psi], 2.5, 2.0, 0.9, line) == pytest.approx(far, rel=1e-12)

@@ -62,3 +62,36 @@ def test_the_lane_excursion_of_a_car_offset_and_yawed():
     c, s = math.cos(line[2]), math.sin(line[2])
     X, Y = 1.0 + 5.0 * c - 0.4 * s, 2.0 + 5.0 * s + 0.4 * c
     assert approval.lane_excursion([X], [Y], [line[2] + psi], 2.5, 2.0, 0.9, line) == pytest.approx(far, rel=1e-12)
+
+
+def test_run_approval_searches_k_m_and_judges_the_run(built_fmus, tmp_path, capsys):
+    """car-straight-dry with PI at every wheel, --approval: k_M is searched without ABS on the same dry road,
+    and it never exceeds what the Magic Formula tires' peak friction allows (mu_peak is at most 1.123, at
+    1 kN, and falls with the load: 1.059 at 4 kN), nor falls far below it; a trial above k_M's demand locked
+    a wheel and none at or below it did; the PI car's adhesion utilisation passes (measured 0.905)."""
+    import json
+
+    from abs_cosim.apps.cli import main
+
+    out = tmp_path / "run"
+    assert main(["run", "car-straight-dry", "--controller", "pi", "--approval", "--no-plots", "--json",
+                 "--out", str(out)]) == 0
+    said = json.loads(capsys.readouterr().out)
+    card = json.loads((out / "scorecard.json").read_text())
+    k_m = card["k_M"]
+    assert 0.9 * 1.0588 < k_m < 1.1227
+    assert all(locked for level, _, locked in card["k_M_trials"] if level > card["k_M_level_Nm"])
+    assert not any(locked for level, _, locked in card["k_M_trials"] if level <= card["k_M_level_Nm"])
+    by_name = {c["name"]: c for c in said["scorecard"]}
+    eps = by_name["adhesion utilisation"]
+    assert eps["passed"] and eps["value"] == pytest.approx(0.905, abs=0.01)
+    assert by_name["longest wheel lock above 15 km/h"] == {"name": "longest wheel lock above 15 km/h",
+                                                         "value": 0.0, "limit": 0.1, "unit": "s", "passed": True}
+
+
+def test_approval_needs_a_car(built_fmus, tmp_path, capsys):
+    from abs_cosim.apps.cli import main
+
+    assert main(["run", "panic-dry", "--approval", "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--approval: scenario panic-dry has no four-wheel car" in err

@@ -235,6 +235,7 @@ def _run(args) -> int:
     if (args.strategy is not None or args.ymb) and args.controller in (None, "none"):
         raise UsageError("--strategy and --ymb coordinate the wheels' ABS controllers: give --controller NAME too")
     sc = prepare(name, step_size=args.step, stop_time=args.stop_time, algorithm=args.algorithm)
+    shipped = sc  # as shipped, without ABS: what --approval searches k_M on
     if args.controller is not None:  # swapped in (a four-wheel car: one per wheel)
         from ..analysis.controllers import with_controller
 
@@ -250,6 +251,12 @@ def _run(args) -> int:
 
             if find(system, "car") is None:
                 raise ScenarioError(f"--animate: scenario {sc.name} has no four-wheel car to draw from above")
+        if args.approval:
+            from ..system.roles import find
+            from ..system.scenario import ScenarioError
+
+            if find(system, "car") is None:
+                raise ScenarioError(f"--approval: scenario {sc.name} has no four-wheel car to judge")
         try:
             with progress(f"{Path(name).stem} ({args.engine})", quiet=args.json) as bar:
                 result = simulate(system, engine=args.engine, v0=args.v0, progress=bar)
@@ -266,7 +273,10 @@ def _run(args) -> int:
             from ..measure import car_plots
 
             result.files["animation"] = car_plots.animate(result, system, Path(out) / "top_view.gif")
+        card = _scorecard(args, shipped, result, system, out) if args.approval else None
     summary = result.summary()
+    if card is not None:
+        summary["scorecard"] = card
     if args.json:
         files = {k: [str(Path(p).resolve()) for p in v] if isinstance(v, list) else str(Path(v).resolve())
                  for k, v in result.files.items()}
@@ -277,9 +287,37 @@ def _run(args) -> int:
           + (f"stopped at t = {summary.get('t_end_s', 0):.3f} s" if stopped else
              f"did not stop by t = {summary.get('t_end_s', 0):.3f} s\n  (distance and time are to the end of the run)"))
     print(format_metrics(result.metrics))
+    if card is not None:
+        print(format_scorecard(card))
     print(f"written to {out}/:\n  results.csv, metrics.json" + (", figures (*.png)" if not args.no_plots else "")
-          + (", top_view.gif" if args.animate else ""))
+          + (", top_view.gif" if args.animate else "") + (", scorecard.json" if card is not None else ""))
     return 0
+
+
+def _scorecard(args, shipped, result, system, out) -> list[dict]:
+    """The type-approval scorecard of a car run (``measure.approval``), k_M searched on the scenario as
+    shipped (without ABS: ``analysis.adhesion``); written to OUT/scorecard.json."""
+    from ..analysis.adhesion import max_braking_rate
+    from ..measure import approval
+    from .progress import progress
+
+    with progress("k_M: constant demands without ABS", quiet=args.json) as bar:
+        search = max_braking_rate(shipped, progress=bar)
+    card = [c.row() for c in approval.scorecard(result, system, search.k_m)]
+    payload = {"scenario": result.scenario, "k_M": search.k_m, "k_M_level_Nm": search.level,
+               "k_M_trials": [list(t) for t in search.trials], "criteria": card}
+    (Path(out) / "scorecard.json").write_text(json.dumps(_jsonable(payload), indent=2) + "\n")
+    return card
+
+
+def format_scorecard(card: list[dict]) -> str:
+    lines = ["type approval (UN ECE R13-H Annex 6, ISO 14512):"]
+    for c in card:
+        value = "–" if c["value"] is None else f"{c['value']:.3g} {c['unit']}"
+        verdict = "not measured" if c["passed"] is None else "pass" if c["passed"] else "FAIL"
+        limit = f"<= {c['limit']:g}" if c["name"] != "adhesion utilisation" else f">= {c['limit']:g}"
+        lines.append(f"  {c['name']:<46} {value:>12}  ({limit})  {verdict}")
+    return "\n".join(lines)
 
 
 def _jsonable(value):
@@ -602,6 +640,9 @@ def make_parser() -> argparse.ArgumentParser:
                         "strategy, or one controller per axle (per-axle); needs --controller")
     p.add_argument("--ymb", action="store_true",
                    help="the coordinator's yaw-moment build-up delay on the front axle (with --controller)")
+    p.add_argument("--approval", action="store_true",
+                   help="a four-wheel car: the type-approval scorecard (R13-H adhesion utilisation with k_M "
+                        "searched on the scenario without ABS, wheel lock, steering, lane)")
     p.set_defaults(run=_run)
 
     controllers = ("scenario", *CONTROLLERS)

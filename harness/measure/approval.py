@@ -22,7 +22,9 @@ from typing import NamedTuple
 
 import numpy as np
 
+from .car_metrics import OVERHANG, SIDE, driver_of, steering_of
 from .stops import crossing
+from ..system.roles import CORNERS, find
 
 G = 9.81  # m/s2: the braking rate's unit (R13-H: z in g)
 #: R13-H's speeds of the braking-rate measurement [m/s]
@@ -51,7 +53,9 @@ class Criterion(NamedTuple):
     passed: bool | None  # None: not measurable on this run (the value says why: None)
 
     def row(self) -> dict:
-        return self._asdict()
+        return {"name": self.name, "value": None if self.value is None else float(self.value),
+                "limit": float(self.limit), "unit": self.unit,
+                "passed": None if self.passed is None else bool(self.passed)}
 
 
 def braking_rate(t, v, v_from: float = Z_FROM, v_to: float = Z_TO) -> float | None:
@@ -129,3 +133,32 @@ def in_lane(X, Y, psi, front: float, rear: float, half_width: float, line=(0.0, 
     excursion = lane_excursion(X, Y, psi, front, rear, half_width, line)
     return Criterion("body's largest distance from the lane centre", excursion, width / 2, "m",
                      excursion <= width / 2)
+
+
+def scorecard(result, system, k_m: float | None = None) -> list[Criterion]:
+    """Every criterion of a four-wheel car's run: adhesion utilisation (if k_M is given:
+    ``analysis.adhesion``), no lock above 15 km/h, and where a steering driver steers, its corrections from
+    the braking onset and the body's distance from the lane of the straight line the car started on."""
+    car = find(system, "car")
+    if car is None:
+        return []
+    p = car.effective_parameters()
+    t = result.time
+    col = lambda name: result[f"{car.name}.{name}"]  # noqa: E731 -- the car's columns
+    v = col("v")
+    R = float(p["R"])
+    slips = {c: (col(f"vx_{c}") - R * col(f"omega_{c}")) / np.maximum(np.abs(col(f"vx_{c}")), 0.1) for c in CORNERS}
+    out = [adhesion_utilisation(braking_rate(t, v), k_m), no_lock(t, v, slips)]
+    steering_signal = steering_of(system, car)
+    if steering_signal and steering_signal in result:
+        driver = driver_of(system)
+        demand = result[f"{driver.name}.Tb_driver"] if driver is not None and f"{driver.name}.Tb_driver" in result \
+            else None
+        braking = np.nonzero(demand > 0.0)[0] if demand is not None else np.array([0])
+        onset = float(t[braking[0]]) if braking.size else float(t[0])
+        out += steering(t, result[steering_signal], onset)
+        X, Y, psi = col("X"), col("Y"), col("psi")
+        half = 0.5 * max(p["track_f"], p["track_r"]) + SIDE
+        out.append(in_lane(X, Y, psi, p["lf"] + OVERHANG, p["lr"] + OVERHANG, half,
+                           (float(X[0]), float(Y[0]), float(psi[0]))))
+    return out

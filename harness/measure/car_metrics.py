@@ -32,6 +32,10 @@ from .stops import Metric, crossing as _crossing, peaks as _peaks, stop_point
 from ..system.roles import CORNERS, LOCKED_SLIP, find
 
 #: every number ``compute`` gives for a car, in the order ``abs-cosim run`` shows them
+#: the body beyond the axles [m] (front and rear overhang) and beyond the wheels' centres (half a tire): the
+#: outline the top view draws and the lane criterion measures (``approval.in_lane``)
+OVERHANG, SIDE = 0.85, 0.15
+
 METRICS = (
     Metric("stopping_distance_m", "stopping distance", "distance", "m", ".2f"),
     Metric("stop_time_s", "stop time", "time", "s", ".3f"),

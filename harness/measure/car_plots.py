@@ -16,7 +16,7 @@ from pathlib import Path
 import matplotlib
 import numpy as np
 
-from .car_metrics import driver_of, steering_of
+from .car_metrics import OVERHANG, SIDE, driver_of, steering_of
 from ..system.roles import CORNERS, find
 
 matplotlib.use("Agg")  # as plots.py: files, no screen
@@ -26,8 +26,6 @@ import matplotlib.pyplot as plt  # noqa: E402
 OUTLINE_EVERY = 0.5
 #: the least distance between two time labels of the top view [m]
 LABEL_GAP = 4.0
-#: the body beyond the axles [m] (front and rear overhang) and beyond the wheels' centres (half a tire)
-OVERHANG, SIDE = 0.85, 0.15
 
 
 def outline(X: float, Y: float, psi: float, lf: float, lr: float, half_width: float) -> np.ndarray:

@@ -77,3 +77,24 @@ def test_run_with_a_strategy_and_without_a_controller(built_fmus, tmp_path, caps
                  "--stop-time", "0.5", "--no-plots", "--json", "--out", str(tmp_path / "y")]) == 0
     said = json.loads(capsys.readouterr().out)
     assert said["scenario"] == "car-straight-dry+pi+select-low+ymb" and said["t_end_s"] == pytest.approx(0.5)
+
+
+def test_compare_runs_every_controller_with_every_strategy(built_fmus, tmp_path, capsys):
+    """compare --strategies on the car: the shipped run once, then each controller with each strategy, the
+    rows named controller+strategy and equal to the same run made alone."""
+    import json
+
+    from abs_cosim.apps.cli import main
+
+    out = tmp_path / "cmp"
+    assert main(["compare", "car-straight-dry", "--controllers", "scenario", "pi", "--strategies", "individual",
+                 "select-low", "--v0", "15", "--out", str(out), "--json"]) == 0
+    rows = json.loads(capsys.readouterr().out)
+    assert [r["controller"] for r in rows] == ["scenario", "pi+individual", "pi+select-low"]
+    assert rows[1]["label"].endswith(", individual") and rows[2]["label"].endswith(", select-low")
+    alone = simulate(with_strategy(with_controller(load("car-straight-dry"), "pi"), "select-low"), v0=15.0).metrics
+    assert rows[2]["stopping_distance_m"] == alone["stopping_distance_m"]
+    assert rows[1]["stopping_distance_m"] == rows[2]["stopping_distance_m"]  # a uniform road
+    assert (out / "comparison_wheels.png").stat().st_size > 30_000
+    assert main(["compare", "car-straight-dry", "--strategies", "select-lowest"]) == 2
+    assert "strategies = 'select-lowest'" in capsys.readouterr().err

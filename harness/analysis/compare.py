@@ -74,11 +74,15 @@ def check_controller(name: str) -> str:
 
 
 def compare(scenario: str | Scenario, controllers=None, *, engine: str = "cosim", v0: float | None = None,
-            step: float | None = None, progress=None) -> Comparison:
+            step: float | None = None, strategies=None, progress=None) -> Comparison:
     """Run the scenario as shipped ("scenario") and with each controller swapped in (by default
-    every one that fits: valve controllers need an actuator)."""
+    every one that fits: valve controllers need an actuator). A four-wheel car's scenario with
+    ``strategies`` (``car_controllers.STRATEGY_CHOICES``): every controller with every strategy (the shipped
+    run and no ABS once each)."""
     base = prepare(scenario, step_size=step)
     choices = [check_controller(c) for c in controllers or ("scenario",) + DEFAULT_SET]
+    if strategies:
+        return _with_strategies(base, choices, list(strategies), engine, v0, progress)
     try:
         own = base.components[controller_component(base)]
         shipped = f"{own.fmu} {own.parameters.get('preset', '')} (scenario)".replace("  ", " ")
@@ -92,9 +96,13 @@ def compare(scenario: str | Scenario, controllers=None, *, engine: str = "cosim"
         except NotApplicable:
             if controllers:  # asked for by name: say why not
                 raise
-    choices = [choice for choice, _ in variants]
-    for i, (choice, sc) in enumerate(variants):
-        label = shipped if choice == "scenario" else choice_label(base, choice)
+    labelled = [(choice, shipped if choice == "scenario" else choice_label(base, choice), sc) for choice, sc in variants]
+    return _run_all(out, labelled, engine, v0, progress)
+
+
+def _run_all(out: Comparison, variants, engine, v0, progress) -> Comparison:
+    """Each (name, label, scenario) run and entered into ``out``."""
+    for i, (choice, label, sc) in enumerate(variants):
         with build_system(sc) as system:
             result = simulate(system, engine=engine, v0=v0)
             four = find(system, "car")
@@ -107,8 +115,28 @@ def compare(scenario: str | Scenario, controllers=None, *, engine: str = "cosim"
                 out.entries.append(Entry(choice, label, result, metrics.reference_slip(result, system), car.name,
                                          tire.name if tire else None))
         if progress:
-            progress(i + 1, len(choices))
+            progress(i + 1, len(variants))
     return out
+
+
+def _with_strategies(base: Scenario, choices, strategies, engine, v0, progress) -> Comparison:
+    """A car scenario's every controller x strategy (issue 14 item 2); the shipped run and no ABS once."""
+    from .car_controllers import STRATEGY_CHOICES, with_strategy
+
+    for strategy in strategies:
+        if strategy not in STRATEGY_CHOICES:
+            raise ParameterError("strategies", strategy, ", ".join(STRATEGY_CHOICES), problem="is not known")
+    variants = []
+    for choice in choices:
+        if choice == "scenario":
+            variants.append((choice, "as shipped (no ABS)", base))
+        elif choice == "none":
+            variants.append((choice, choice_label(base, choice), with_controller(base, choice)))
+        else:
+            per_wheel = with_controller(base, choice)
+            variants += [(f"{choice}+{s}", f"{choice_label(base, choice)}, {s}", with_strategy(per_wheel, s))
+                         for s in strategies]
+    return _run_all(Comparison(base.name, "cosim" if engine is None else engine), variants, engine, v0, progress)
 
 
 def write(comparison: Comparison, directory) -> dict:
@@ -173,7 +201,7 @@ def car_overlay_figures(comparison: Comparison, directory: Path) -> list[Path]:
         path_ax.plot(r[f"{e.car}.X"], r[f"{e.car}.Y"], label=e.label, lw=1.2)
         steering = np.degrees(r[e.steering]) if e.steering and e.steering in r else np.zeros_like(t)
         for ax, y in zip(axes, (np.degrees(r[f"{e.car}.r"]), steering, r[f"{e.car}.v"],
-                                np.degrees(r[f"{e.car}.beta"]))):
+                                np.degrees(np.unwrap(r[f"{e.car}.beta"])))):
             ax.plot(t, y, label=e.label, lw=1.2)
     path_ax.set_xlabel("X [m]")
     path_ax.set_ylabel("Y [m] (left)")

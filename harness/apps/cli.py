@@ -2,7 +2,8 @@
 
     abs-cosim demo [--out DIR]
     abs-cosim run SCENARIO [--v0 V] [--step H] [--stop-time T] [--engine ENGINE] [--algorithm A] [--out DIR] [--json]
-    abs-cosim compare SCENARIO [--controllers NAME ...] [--v0 V] [--step H] [--engine ENGINE] [--out DIR] [--json]
+    abs-cosim compare SCENARIO [--controllers NAME ...] [--strategies NAME ...] [--v0 V] [--step H] [--engine ENGINE]
+                      [--out DIR] [--json]
     abs-cosim scenarios [--json]
     abs-cosim mu-slip [--tire NAME] [--preset NAME] [--theta T] [--v V ...] [--json] [--plot FILE.png] [--compare]
     abs-cosim build [--dest DIR] [--force] [MODEL ...]
@@ -332,7 +333,7 @@ def _compare(args) -> int:
 
     with progress(f"{Path(args.scenario).stem}: controllers", quiet=args.json) as bar:
         comparison = comparing.compare(args.scenario, args.controllers, engine=args.engine, v0=args.v0,
-                                       step=args.step, progress=bar)
+                                       step=args.step, strategies=args.strategies, progress=bar)
     out = args.out or Path("results") / f"{Path(args.scenario).stem}-compare"
     written = comparing.write(comparison, out)
     if args.json:
@@ -655,6 +656,10 @@ def make_parser() -> argparse.ArgumentParser:
     p.add_argument("--controllers", nargs="+", type=checked("controllers", _controller),
                    metavar=(one_of(controllers), "NAME"),
                    help="scenario: as shipped (default: scenario none pi smc rule-based bang-bang)")
+    p.add_argument("--strategies", nargs="+", type=choice("strategies", STRATEGY_CHOICES),
+                   metavar=(one_of(STRATEGY_CHOICES), "NAME"),
+                   help="a four-wheel car: every controller with each of these strategies (a BrakeCoordinator, "
+                        "or per-axle)")
     p.set_defaults(run=_compare)
 
     p = sub.add_parser("demo", parents=[out_option("results/demo", Path("results/demo"))],

@@ -145,7 +145,7 @@ def dynamics(result, system, path: Path) -> Path:
     steering = steering_of(system, car)
     panels = [("speed v [m/s]", result[f"{car.name}.v"]),
               ("yaw rate r [deg/s]", np.degrees(result[f"{car.name}.r"])),
-              ("side slip β [deg]", np.degrees(result[f"{car.name}.beta"])),
+              ("side slip β [deg] (unwrapped)", np.degrees(np.unwrap(result[f"{car.name}.beta"]))),
               ("steering wheel δ_sw [deg]", np.degrees(result[steering]) if steering and steering in result
                else np.zeros_like(t))]
     fig, axes = plt.subplots(len(panels), 1, figsize=(10, 8.5), sharex=True)

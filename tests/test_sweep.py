@@ -109,7 +109,8 @@ def test_zipped_axes_and_grid_size():
 
 @pytest.mark.parametrize("spec, message", [
     ({"name": "x"}, "'scenario' is required"),
-    ({"scenario": "panic-dry", "grid": {"v0": [1.0]}}, "'v0' is neither 'controller' nor 'component.parameter'"),
+    ({"scenario": "panic-dry", "grid": {"v0": [1.0]}},
+     "'v0' is neither one of controller, scenario, strategy nor 'component.parameter'"),
     ({"scenario": "panic-dry", "random": {"samples": 3, "car.v0": {"gauss": [1, 2]}}}, "give one of"),
     ({"scenario": "panic-dry", "random": {"samples": 3, "car.v0": {"uniform": [3, 2]}}}, "upper bound"),
     ({"scenario": "panic-dry", "grid": {"car.v0": [1.0]}, "random": {"samples": 2, "car.v0": {"uniform": [1, 2]}}},
@@ -121,9 +122,10 @@ def test_grid_mistakes_are_clear(spec, message):
 
 
 def test_shipped_grids_load():
-    for name in ("theta-controllers", "pi-gains", "pi-monte-carlo"):
+    for name in ("theta-controllers", "pi-gains", "pi-monte-carlo", "car-catalogue"):
         grid = load_grid(name)
         assert grid.size() >= 20 and grid.description
+    assert load_grid("car-catalogue").size() == 11 * 4 * 4  # the catalogue x controllers x strategies
 
 
 def test_a_case_s_value_reaches_the_parameters_bound_to_it(built_fmus):
@@ -141,5 +143,28 @@ def test_a_case_s_value_reaches_the_parameters_bound_to_it(built_fmus):
     assert row["status"] == "ok", row["error"]
     wanted = simulate(prepare("thesis-smc", stop_time=1.5), start_values={"car": {"m": 300.0}}).metrics
     stale = simulate(prepare("thesis-smc", stop_time=1.5), start_values={"car": {"m": 300.0}, "abs": {"M": 415.0}})
-    assert {k: row[k] for k in METRICS} == {k: wanted[k] for k in METRICS} != {k: stale.metrics[k] for k in METRICS}
-    assert {k: again[k] for k in METRICS} == {k: row[k] for k in METRICS}  # the cached master, reset
+    # (a quarter car's row has no car metrics: .get gives None for both)
+    assert {k: row.get(k) for k in METRICS} == {k: wanted.get(k) for k in METRICS} \
+        != {k: stale.metrics.get(k) for k in METRICS}
+    assert {k: again.get(k) for k in METRICS} == {k: row.get(k) for k in METRICS}  # the cached master, reset
+
+
+def test_a_car_sweep_over_scenarios_and_strategies_equals_the_runs_made_alone(built_fmus, tmp_path):
+    """The scenario and a car's brake strategy as grid keys (issue 14 item 5): each row equals the same run
+    made with abs-cosim's own swaps."""
+    from abs_cosim.analysis.car_controllers import with_strategy
+
+    grid = from_dict({"name": "car-small", "scenario": "car-straight-dry", "simulation": {"stop_time": 1.5},
+                      "grid": {"scenario": ["car-straight-dry", "car-split-mu"], "controller": ["pi"],
+                               "strategy": ["individual", "select-low"]}})
+    summary = run_sweep(grid, tmp_path / "car", workers=0)
+    rows = _rows(tmp_path / "car")
+    assert (summary.total, summary.ran, summary.failed) == (4, 4, 0), _errors(rows)
+    for case in grid.cases():
+        v = case.values
+        alone = simulate(with_strategy(with_controller(load(v["scenario"]), "pi"), v["strategy"]),
+                         stop_time=1.5).metrics
+        row = rows[case.id]
+        assert (row["scenario"], row["strategy"]) == (v["scenario"], v["strategy"])
+        assert row["yaw_rate_peak_dps"] == pytest.approx(alone["yaw_rate_peak_dps"], rel=1e-12, abs=1e-12)
+        assert row["stopping_distance_m"] == pytest.approx(alone["stopping_distance_m"], rel=1e-12)

@@ -10,6 +10,8 @@
 
     [grid]                              # full factorial: every combination of these values
     controller = ["none", "pi", "smc"]  # the ABS controller swapped in (see abs_cosim.analysis.controllers)
+    scenario = ["car-split-mu", "car-straight-ice"]   # the scenario itself (the top-level one is the default)
+    strategy = ["individual", "select-low"]           # a car's BrakeCoordinator strategy (with a controller)
     "road.theta_constant" = [1.0, 1.33, 2.0, 4.0, 8.0]     # any component parameter, "component.name"
     "car.v0, abs.theta_hat" = [[20.0, 1.0], [30.0, 1.33]]  # zipped: values that go together
 
@@ -42,6 +44,11 @@ from ..system.scenario import ScenarioError
 SHIPPED_GRIDS = Path(__file__).resolve().parents[1] / "sweeps"
 DISTRIBUTIONS = ("uniform", "normal", "choice")
 CONTROLLER_KEY = "controller"
+#: a four-wheel car's grid may sweep the scenario itself and the brake coordinator's strategy
+#: (``analysis.car_controllers.with_strategy``; it needs a controller other than none)
+SCENARIO_KEY, STRATEGY_KEY = "scenario", "strategy"
+#: the keys that are not "component.parameter": they choose the system variant a case runs on
+VARIANT_KEYS = (CONTROLLER_KEY, SCENARIO_KEY, STRATEGY_KEY)
 
 
 @dataclass
@@ -183,6 +190,7 @@ def from_dict(data: dict, path: Path | None = None) -> Grid:
     if repeated:
         raise ScenarioError(f"{where}: swept twice: {', '.join(sorted(repeated))}")
     for key in seen:
-        if key != CONTROLLER_KEY and "." not in key:
-            raise ScenarioError(f"{where}: {key!r} is neither 'controller' nor 'component.parameter'")
+        if key not in VARIANT_KEYS and "." not in key:
+            raise ScenarioError(f"{where}: {key!r} is neither one of {', '.join(VARIANT_KEYS)} nor "
+                                "'component.parameter'")
     return grid

@@ -25,12 +25,13 @@ from pathlib import Path
 
 import numpy as np
 
-from ..measure import metrics
+from ..measure import car_metrics, metrics
 from .grid import CONTROLLER_KEY, Grid
 from .worker import FAILED, OK
 
-#: the table's metric columns: every number metrics.compute gives (metrics.METRICS)
-METRICS = tuple(m.key for m in metrics.METRICS)
+#: the table's metric columns: every number metrics.compute gives (metrics.METRICS), then a four-wheel car's
+#: (car_metrics.METRICS; empty for a quarter car's cases)
+METRICS = tuple(dict.fromkeys([m.key for m in metrics.METRICS] + [m.key for m in car_metrics.METRICS]))
 TABLE = "cases.parquet"
 
 

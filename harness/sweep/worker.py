@@ -1,7 +1,7 @@
 """One sweep case, run where a Dask worker (or the caller) is: ``run_case``.
 
-A worker process keeps one co-simulation per system variant (the scenario with a controller
-swapped in): its FMUs are instantiated once and reset for every case (the master's ``run``),
+A worker process keeps one co-simulation per system variant (the scenario, or the case's ``scenario``,
+with a controller swapped in and a car's brake strategy): its FMUs are instantiated once and reset for every case (the master's ``run``),
 which is what makes a sweep cheap. A case runs that system with its component parameters as start values
 (``simulate(..., co_simulation=)``: bindings follow them, preset overrides are checked) and returns one
 flat row -- its values, the metrics, or the error that stopped it. A case that
@@ -15,7 +15,7 @@ import os
 import time
 import traceback
 
-from .grid import CONTROLLER_KEY
+from .grid import CONTROLLER_KEY, SCENARIO_KEY, STRATEGY_KEY, VARIANT_KEYS
 
 #: a row's "status": the case ran (its metrics are in the row) or failed (its "error" says why)
 OK, FAILED = "ok", "failed"
@@ -23,19 +23,23 @@ OK, FAILED = "ok", "failed"
 _MASTERS: dict = {}   # (scenario, settings, controller) -> (System, CoSimulation), per process
 
 
-def _variant(scenario: str, settings: dict, controller: str | None):
+def _variant(scenario: str, settings: dict, controller: str | None, strategy: str | None = None):
     from ..measure import metrics
     from ..analysis.controllers import with_controller
     from ..engines.master import CoSimulation
     from ..engines.simulation import prepare
     from ..system.assembly import build_system
 
-    key = (scenario, tuple(sorted(settings.items())), controller)
+    key = (scenario, tuple(sorted(settings.items())), controller, strategy)
     if key not in _MASTERS:
         sc = prepare(scenario, step_size=settings.get("step"), stop_time=settings.get("stop_time"),
                      algorithm=settings.get("algorithm"))
         if controller is not None:
             sc = with_controller(sc, controller)
+        if strategy is not None:
+            from ..analysis.car_controllers import with_strategy
+
+            sc = with_strategy(sc, strategy)
         system = build_system(sc)
         _MASTERS[key] = (system, CoSimulation(system, metrics.signals_needed(system)))
     return key, _MASTERS[key]
@@ -53,7 +57,7 @@ def _changes(system, values: dict) -> dict:
 
     changes: dict = {}
     for key, value in values.items():
-        if key == CONTROLLER_KEY:
+        if key in VARIANT_KEYS:
             continue
         comp, name = key.split(".", 1)
         if comp not in system.components:
@@ -75,7 +79,9 @@ def run_case(case: dict, scenario: str, settings: dict) -> dict:
            "worker": f"{os.uname().nodename}:{os.getpid()}"}
     key = None
     try:
-        key, (system, master) = _variant(scenario, settings, case["values"].get(CONTROLLER_KEY))
+        values = case["values"]
+        key, (system, master) = _variant(values.get(SCENARIO_KEY, scenario), settings, values.get(CONTROLLER_KEY),
+                                         values.get(STRATEGY_KEY))
         # the cached master's instances reset, not remade; the system's parameters restored after
         result = simulate(system, start_values=_changes(system, case["values"]), co_simulation=master,
                           validate=False)

@@ -95,3 +95,15 @@ def test_approval_needs_a_car(built_fmus, tmp_path, capsys):
     assert main(["run", "panic-dry", "--approval", "--out", str(tmp_path / "out")]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "--approval: scenario panic-dry has no four-wheel car" in err
+
+
+def test_the_scorecard_of_a_metrics_dict():
+    """Two criteria on every car run, three more on a mu-split; a run without the car's metrics has none."""
+    m = {"braking_rate_z": 0.81, "lock_above_15kmh_s": 0.12, "steering_correction_2s_deg": 90.0,
+         "steering_wheel_peak_deg": 250.0, "lane_excursion_m": 1.6}
+    plain = approval.scorecard(m, k_m=0.9)
+    assert [(c.name, round(c.value, 6), c.passed) for c in plain] == [
+        ("adhesion utilisation", 0.9, True), ("longest wheel lock above 15 km/h", 0.12, False)]
+    split = approval.scorecard(m, k_m=None, split=True)
+    assert [c.passed for c in split] == [None, False, True, False, True]
+    assert approval.scorecard({"stopping_distance_m": 40.0}) == []

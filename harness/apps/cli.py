@@ -304,7 +304,9 @@ def _scorecard(args, shipped, result, system, out) -> list[dict]:
 
     with progress("k_M: constant demands without ABS", quiet=args.json) as bar:
         search = max_braking_rate(shipped, progress=bar)
-    card = [c.row() for c in approval.scorecard(result, system, search.k_m)]
+    split = any(c.model == "Road" and c.effective_parameters().get("layout") == "split-y"
+                for c in system.components.values())  # the mu-split's criteria: steering, lane
+    card = [c.row() for c in approval.scorecard(result.metrics, search.k_m, split)]
     payload = {"scenario": result.scenario, "k_M": search.k_m, "k_M_level_Nm": search.level,
                "k_M_trials": [list(t) for t in search.trials], "criteria": card}
     (Path(out) / "scorecard.json").write_text(json.dumps(_jsonable(payload), indent=2) + "\n")

@@ -22,9 +22,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .car_metrics import OVERHANG, SIDE, driver_of, steering_of
 from .stops import crossing
-from ..system.roles import CORNERS, find
 
 G = 9.81  # m/s2: the braking rate's unit (R13-H: z in g)
 #: R13-H's speeds of the braking-rate measurement [m/s]
@@ -135,30 +133,21 @@ def in_lane(X, Y, psi, front: float, rear: float, half_width: float, line=(0.0, 
                      excursion <= width / 2)
 
 
-def scorecard(result, system, k_m: float | None = None) -> list[Criterion]:
-    """Every criterion of a four-wheel car's run: adhesion utilisation (if k_M is given:
-    ``analysis.adhesion``), no lock above 15 km/h, and where a steering driver steers, its corrections from
-    the braking onset and the body's distance from the lane of the straight line the car started on."""
-    car = find(system, "car")
-    if car is None:
+def scorecard(metrics: dict, k_m: float | None = None, split: bool = False) -> list[Criterion]:
+    """Every criterion of a four-wheel car's run from its metrics (``car_metrics.compute`` gives the
+    numbers: ``braking_rate_z``, ``lock_above_15kmh_s``, and for a mu-split (``split``) the steering,
+    ``steering_correction_2s_deg`` and ``steering_wheel_peak_deg``, and ``lane_excursion_m``); adhesion
+    utilisation if k_M is given (``analysis.adhesion``). [] for a run without a car's metrics."""
+    if "lock_above_15kmh_s" not in metrics:
         return []
-    p = car.effective_parameters()
-    t = result.time
-    col = lambda name: result[f"{car.name}.{name}"]  # noqa: E731 -- the car's columns
-    v = col("v")
-    R = float(p["R"])
-    slips = {c: (col(f"vx_{c}") - R * col(f"omega_{c}")) / np.maximum(np.abs(col(f"vx_{c}")), 0.1) for c in CORNERS}
-    out = [adhesion_utilisation(braking_rate(t, v), k_m), no_lock(t, v, slips)]
-    steering_signal = steering_of(system, car)
-    if steering_signal and steering_signal in result:
-        driver = driver_of(system)
-        demand = result[f"{driver.name}.Tb_driver"] if driver is not None and f"{driver.name}.Tb_driver" in result \
-            else None
-        braking = np.nonzero(demand > 0.0)[0] if demand is not None else np.array([0])
-        onset = float(t[braking[0]]) if braking.size else float(t[0])
-        out += steering(t, result[steering_signal], onset)
-        X, Y, psi = col("X"), col("Y"), col("psi")
-        half = 0.5 * max(p["track_f"], p["track_r"]) + SIDE
-        out.append(in_lane(X, Y, psi, p["lf"] + OVERHANG, p["lr"] + OVERHANG, half,
-                           (float(X[0]), float(Y[0]), float(psi[0]))))
+    lock = metrics["lock_above_15kmh_s"]
+    out = [adhesion_utilisation(metrics.get("braking_rate_z"), k_m),
+           Criterion("longest wheel lock above 15 km/h", lock, SHORT_LOCK, "s", lock <= SHORT_LOCK)]
+    if split:
+        early, overall = metrics["steering_correction_2s_deg"], metrics["steering_wheel_peak_deg"]
+        excursion = metrics["lane_excursion_m"]
+        out += [Criterion("steering correction in the first 2 s", early, STEER_2S_MAX, "deg", early <= STEER_2S_MAX),
+                Criterion("steering correction overall", overall, STEER_MAX, "deg", overall <= STEER_MAX),
+                Criterion("body's largest distance from the lane centre", excursion, LANE_WIDTH / 2, "m",
+                          excursion <= LANE_WIDTH / 2)]
     return out

@@ -18,6 +18,12 @@ tires by the wires into the car's Fx_<corner>, the driver by its Tb_driver outpu
     steering_correction_2s_deg        largest |delta_sw| in the first 2 s of braking (from the first
                                       sample where the driver's Tb_driver > 0)
     locked_time_s                     the longest time any one wheel spends with lambda > 0.95
+    lock_above_15kmh_s                the longest unbroken lock of a wheel above 15 km/h (R13-H;
+                                      ``approval.longest_lock_above``)
+    braking_rate_z                    R13-H's braking rate between 40 and 20 km/h [1] (None if the run
+                                      does not pass both)
+    lane_excursion_m                  the body's largest distance from the straight line the car started on
+                                      (the mu-split's 3.5 m lane: ``approval.lane_excursion``)
     slip_rms_error_<corner>           RMS of lambda - lambda*(v, theta) per wheel, lambda* the peak of
                                       that wheel's tire curve at its road and static load
 """
@@ -28,6 +34,7 @@ import math
 
 import numpy as np
 
+from . import approval
 from .stops import Metric, crossing as _crossing, peaks as _peaks, stop_point
 from ..system.roles import CORNERS, LOCKED_SLIP, find
 
@@ -47,6 +54,9 @@ METRICS = (
     Metric("steering_wheel_peak_deg", "peak steering wheel angle", "steering", "deg", ".1f"),
     Metric("steering_correction_2s_deg", "steering in first 2 s of braking", "steer 2 s", "deg", ".1f"),
     Metric("locked_time_s", "longest wheel lock (lambda > 0.95)", "locked", "s", ".3f"),
+    Metric("lock_above_15kmh_s", "longest wheel lock above 15 km/h (R13-H)", "lock >15", "s", ".3f"),
+    Metric("braking_rate_z", "braking rate z, 40 -> 20 km/h (R13-H)", "z", "1", ".3f"),
+    Metric("lane_excursion_m", "body's largest distance from the lane centre", "lane", "m", ".3f"),
     *(Metric(f"slip_rms_error_{c}", f"slip RMS error to lambda*, {c}", f"slip RMS {c}", "", ".4f", ".3f")
       for c in CORNERS),
     Metric("v_end_mps", "speed at the end", "end speed", "m/s", ".3f"),
@@ -159,11 +169,12 @@ def compute(result, system) -> dict:
         out["steering_correction_2s_deg"] = math.degrees(float(np.max(np.abs(delta_sw[window]), initial=0.0)))
     R = float(car.effective_parameters()["R"])
     dt = np.diff(t[w], prepend=t[0])
-    locked = 0.0
+    locked, slips = 0.0, {}
     tires = tires_of(system, car)
     for corner in CORNERS:
         vx, omega = col(f"vx_{corner}")[w], col(f"omega_{corner}")[w]
         lam = (vx - R * omega) / np.maximum(np.abs(vx), 0.1)  # braking slip, the tires' v_eps floor
+        slips[corner] = lam
         locked = max(locked, float(np.sum(dt[lam > LOCKED_SLIP])))
         tire = tires.get(corner)
         if tire is not None and f"{tire.name}.theta" in result:
@@ -173,4 +184,10 @@ def compute(result, system) -> dict:
                 continue
             out[f"slip_rms_error_{corner}"] = float(np.sqrt(np.mean((lam - lam_star) ** 2)))
     out["locked_time_s"] = locked
+    out["lock_above_15kmh_s"] = approval.longest_lock_above(t[w], v[w], slips)
+    out["braking_rate_z"] = approval.braking_rate(t, v)
+    p = car.effective_parameters()  # the lane of the straight line the car started on (the mu-split's criterion)
+    half = 0.5 * max(p["track_f"], p["track_r"]) + SIDE
+    out["lane_excursion_m"] = approval.lane_excursion(X, Y, psi, p["lf"] + OVERHANG, p["lr"] + OVERHANG, half,
+                                                      (float(X[0]), float(Y[0]), float(psi[0])))
     return out

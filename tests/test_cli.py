@@ -99,7 +99,7 @@ def test_the_installed_command_runs(tmp_path):
     ("compare", ["{cosim,reference,libcosim,fmpy-ssp,container}",
                  "{scenario,none,pi,pi-as-coded,smc,rule-based,bang-bang}"]),
     ("mu-slip", ["{lugre-steady,lugre-distributed,lugre-lumped,lugre-2d,magic-formula"]),
-    ("report", ["{comparison,reproduction,open-loop,robustness,car,importers,sweeps,benchmarks}"]),
+    ("report", ["{comparison,reproduction,open-loop,robustness,car,full-vehicle,importers,sweeps,benchmarks}"]),
     ("validate", ["{fmpy-validate,fmutool-check,fmpy-simulate"]),
 ])
 def test_help_lists_the_allowed_values(capsys, command, shown):

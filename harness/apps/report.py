@@ -61,6 +61,8 @@ PARTS = (
     Part("robustness", "Robustness: road belief, changing road, actuator lag", "robustness.md",
          [("studies/robustness.py", [], [])]),
     Part("car", "The four-wheel car", "car.md", [("studies/car.py", [], [])]),
+    Part("full-vehicle", "ABS on the four-wheel car: per wheel or per axle", "full-vehicle.md",
+         [("studies/full_vehicle.py", [], [])]),
     Part("importers", "The FMUs in other importers", "importers.md", [("studies/importers.py", [], [])]),
     Part("sweeps", "Sweeps", "sweeps.md", [("studies/sweeps.py", [], [])]),
     # every option a quick run reduces is also given explicitly for the full run: the report labels the

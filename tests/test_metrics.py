@@ -20,7 +20,12 @@ def test_the_commands_select_from_the_table(built_fmus):
     assert [line.split("  ")[1].strip() for line in lines] == [m.label for m in metrics.METRICS
                                                                 if result.metrics.get(m.key) is not None]
     assert lines[0] == f"  {'stopping distance':<30} {result.metrics['stopping_distance_m']:>10.2f} m"
-    assert sweep.METRICS == tuple(m.key for m in metrics.METRICS)
+    from abs_cosim.measure import car_metrics
+
+    # the quarter car's table, then the four-wheel car's metrics it lacks (a sweep's rows hold both)
+    assert sweep.METRICS == tuple(dict.fromkeys([m.key for m in metrics.METRICS]
+                                                + [m.key for m in car_metrics.METRICS]))
+    assert sweep.METRICS[:len(metrics.METRICS)] == tuple(m.key for m in metrics.METRICS)
     assert set(COLUMNS) <= set(metrics.METRICS)
     table = Comparison("x", "cosim", [Entry("none", "no ABS", result, None, "car", "tire")]).table(markdown=True)
     assert table.splitlines()[0] == ("| controller | distance [m] | time [s] | peak torque [N m] | mean decel [g] | "

@@ -16,13 +16,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-import numpy as np
-
 from ..engines.simulation import prepare, simulate
-from ..measure import approval
 from ..measure.car_metrics import driver_of
 from ..system.assembly import build_system
-from ..system.roles import CORNERS, find
+from ..system.roles import find
 from ..system.scenario import Scenario, ScenarioError
 
 #: the trials' initial speed [m/s]: 50 km/h
@@ -47,17 +44,8 @@ def _trial(base: Scenario, driver: str, level: float, v0: float) -> tuple[float 
     spec.parameters = params
     sc.stop_when = None
     with build_system(sc) as system:
-        result = simulate(system, v0=v0)
-        car = find(system, "car")
-        R = float(car.effective_parameters()["R"])
-    t = result.time
-    v = result[f"{car.name}.v"]
-    slips = {}
-    for corner in CORNERS:
-        vx, omega = result[f"{car.name}.vx_{corner}"], result[f"{car.name}.omega_{corner}"]
-        slips[corner] = (vx - R * omega) / np.maximum(np.abs(vx), 0.1)
-    locked = bool(approval.longest_lock_above(t, v, slips) > 0.0)
-    return approval.braking_rate(t, v), locked
+        m = simulate(system, v0=v0).metrics  # the car's metrics carry R13-H's numbers (car_metrics)
+    return m["braking_rate_z"], bool(m["lock_above_15kmh_s"] > 0.0)
 
 
 def max_braking_rate(scenario, *, v0: float = V0, level_max: float = 4000.0, iterations: int = 10,

@@ -91,9 +91,12 @@ def longest_lock_above(t, v, slips: dict, v_min: float = LOCK_SPEED, locked: flo
     return longest
 
 
-def no_lock(t, v, slips: dict, short: float = SHORT_LOCK) -> Criterion:
-    longest = longest_lock_above(t, v, slips)
+def lock_criterion(longest: float, short: float = SHORT_LOCK) -> Criterion:
     return Criterion("longest wheel lock above 15 km/h", longest, short, "s", longest <= short)
+
+
+def no_lock(t, v, slips: dict, short: float = SHORT_LOCK) -> Criterion:
+    return lock_criterion(longest_lock_above(t, v, slips), short)
 
 
 def steering_corrections(t, delta_sw, onset: float) -> tuple[float, float]:
@@ -104,10 +107,13 @@ def steering_corrections(t, delta_sw, onset: float) -> tuple[float, float]:
     return float(np.max(d[early], initial=0.0)), float(np.max(d[after], initial=0.0))
 
 
-def steering(t, delta_sw, onset: float) -> list[Criterion]:
-    early, overall = steering_corrections(t, delta_sw, onset)
+def steering_criteria(early: float, overall: float) -> list[Criterion]:
     return [Criterion("steering correction in the first 2 s", early, STEER_2S_MAX, "deg", early <= STEER_2S_MAX),
             Criterion("steering correction overall", overall, STEER_MAX, "deg", overall <= STEER_MAX)]
+
+
+def steering(t, delta_sw, onset: float) -> list[Criterion]:
+    return steering_criteria(*steering_corrections(t, delta_sw, onset))
 
 
 def lane_excursion(X, Y, psi, front: float, rear: float, half_width: float, line=(0.0, 0.0, 0.0)) -> float:
@@ -126,11 +132,14 @@ def lane_excursion(X, Y, psi, front: float, rear: float, half_width: float, line
     return worst
 
 
-def in_lane(X, Y, psi, front: float, rear: float, half_width: float, line=(0.0, 0.0, 0.0),
-            width: float = LANE_WIDTH) -> Criterion:
-    excursion = lane_excursion(X, Y, psi, front, rear, half_width, line)
+def lane_criterion(excursion: float, width: float = LANE_WIDTH) -> Criterion:
     return Criterion("body's largest distance from the lane centre", excursion, width / 2, "m",
                      excursion <= width / 2)
+
+
+def in_lane(X, Y, psi, front: float, rear: float, half_width: float, line=(0.0, 0.0, 0.0),
+            width: float = LANE_WIDTH) -> Criterion:
+    return lane_criterion(lane_excursion(X, Y, psi, front, rear, half_width, line), width)
 
 
 def scorecard(metrics: dict, k_m: float | None = None, split: bool = False) -> list[Criterion]:
@@ -140,14 +149,8 @@ def scorecard(metrics: dict, k_m: float | None = None, split: bool = False) -> l
     utilisation if k_M is given (``analysis.adhesion``). [] for a run without a car's metrics."""
     if "lock_above_15kmh_s" not in metrics:
         return []
-    lock = metrics["lock_above_15kmh_s"]
-    out = [adhesion_utilisation(metrics.get("braking_rate_z"), k_m),
-           Criterion("longest wheel lock above 15 km/h", lock, SHORT_LOCK, "s", lock <= SHORT_LOCK)]
+    out = [adhesion_utilisation(metrics.get("braking_rate_z"), k_m), lock_criterion(metrics["lock_above_15kmh_s"])]
     if split:
-        early, overall = metrics["steering_correction_2s_deg"], metrics["steering_wheel_peak_deg"]
-        excursion = metrics["lane_excursion_m"]
-        out += [Criterion("steering correction in the first 2 s", early, STEER_2S_MAX, "deg", early <= STEER_2S_MAX),
-                Criterion("steering correction overall", overall, STEER_MAX, "deg", overall <= STEER_MAX),
-                Criterion("body's largest distance from the lane centre", excursion, LANE_WIDTH / 2, "m",
-                          excursion <= LANE_WIDTH / 2)]
+        out += [*steering_criteria(metrics["steering_correction_2s_deg"], metrics["steering_wheel_peak_deg"]),
+                lane_criterion(metrics["lane_excursion_m"])]
     return out

@@ -315,3 +315,18 @@ def test_the_reference_engine_refuses_a_bad_controller_parameter(built_fmus):
             Reference(system).run({"abs": {"theta_hat": 0.0}})
     finally:
         system.close()
+
+
+def test_pi_resumes_braking_after_a_wheel_slid_backwards():
+    # a spinning car's wheel slides backwards locked: lambda = (v - R omega) / |v| = -1 reads as far below the
+    # reference, the driver's demand passes and the bumpless integrator tracks cap - K_P e = 2400 - 5800 * 1.4.
+    # Rolling forward again (lambda 0 < lambda*), the command must come back: anti-windup that holds the integrator
+    # whenever the command is below 0 kept it at 0 N m for good (issue 14, car-split-mu with individual control).
+    p = pi.PIParams.from_values({**PI_PRESETS["consistent"].values, "Tb_max": 4000.0, "modulating": True, "R": 0.326})
+    s = pi.PIState()
+    for _ in range(40):
+        s = pi.sample(s, -15.0, 0.0, 2400.0, 0.4, p)
+    assert s.Tb_cmd == 2400.0 and s.integral == pytest.approx(2400.0 - 5800.0 * 1.4)
+    for _ in range(200):
+        s = pi.sample(s, 10.0, 10.0 / 0.326, 2400.0, 0.2, p)
+    assert s.Tb_cmd == 2400.0 and not s.active  # the wheel rolls below lambda*: the driver's demand passes again

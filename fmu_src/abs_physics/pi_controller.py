@@ -13,7 +13,7 @@ lambda* comes from the controller's own steady-state tire model (its theta_hat i
 the road, not the road itself). Autonomous, the controller alone sets the torque (the thesis's
 simulations); modulating, it may only take torque away from the driver's demand, and its
 integrator tracks the demand while it does not intervene (bumpless activation). Anti-windup, when
-on, stops integrating while the command is held at 0 or at its cap. Appendix C has neither the
+on, stops integrating while the command is held at 0 or at its cap and the error pushes it further there. Appendix C has neither the
 slip bound lambda_bar = 0.4 of section 4.5 (erratum 7) nor anti-windup.
 
 Below the speed floor v_eps no slip can be measured (a standing car, or no speed signal yet: FMPy's
@@ -91,7 +91,10 @@ def sample(state: PIState, v: float, omega: float, Tb_driver: float, lam_star: f
     if p.modulating and command >= cap:
         # not intervening: the driver's demand passes; the integrator tracks it (bumpless)
         return PIState(cap - p.Kp * error, cap, ref, False)
-    if p.anti_windup and (command > cap or command < 0.0):
+    if p.anti_windup and ((command > cap and error > 0.0) or (command < 0.0 and error < 0.0)):
+        # conditional integration: hold only while the error drives the command further into its limit; an
+        # integrator wound below -K_P e (the bumpless branch after an error beyond cap / K_P, e.g. the slip -1
+        # of a wheel sliding backwards) then integrates back instead of holding the command at 0 for good
         integral = state.integral
         command = p.Kp * error + integral
     return PIState(integral, min(max(command, 0.0), cap), ref, True)

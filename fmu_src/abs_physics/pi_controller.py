@@ -13,8 +13,9 @@ lambda* comes from the controller's own steady-state tire model (its theta_hat i
 the road, not the road itself). Autonomous, the controller alone sets the torque (the thesis's
 simulations); modulating, it may only take torque away from the driver's demand, and its
 integrator tracks the demand while it does not intervene (bumpless activation). Anti-windup, when
-on, stops integrating while the command is held at 0 or at its cap and the error pushes it further there. Appendix C has neither the
-slip bound lambda_bar = 0.4 of section 4.5 (erratum 7) nor anti-windup.
+on, stops integrating while the command is held at 0 or at its cap and the error pushes it further
+there (conditional integration: an integrator wound below -K_P e integrates back). Appendix C has
+neither the slip bound lambda_bar = 0.4 of section 4.5 (erratum 7) nor anti-windup.
 
 Below the speed floor v_eps no slip can be measured (a standing car, or no speed signal yet: FMPy's
 simulate_ssp feeds 0.0 to every input at its first step), so a sample there neither integrates nor

@@ -122,10 +122,11 @@ def test_grid_mistakes_are_clear(spec, message):
 
 
 def test_shipped_grids_load():
-    for name in ("theta-controllers", "pi-gains", "pi-monte-carlo", "car-catalogue"):
+    for name in ("theta-controllers", "pi-gains", "pi-monte-carlo", "car-catalogue", "car-yaw-delay"):
         grid = load_grid(name)
         assert grid.size() >= 20 and grid.description
-    assert load_grid("car-catalogue").size() == 11 * 4 * 4  # the catalogue x controllers x strategies
+    assert load_grid("car-catalogue").size() == 12 * 4 * 4  # the catalogue x controllers x strategies
+    assert load_grid("car-yaw-delay").size() == 3 * 4 * 3  # the splits x the delays x the drivers
 
 
 def test_a_case_s_value_reaches_the_parameters_bound_to_it(built_fmus):

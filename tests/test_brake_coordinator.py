@@ -93,7 +93,9 @@ def test_the_axles_worse_wheel_is_the_one_with_the_larger_braking_slip():
             v_rl=19.0, omega_rl=0.95 * 19.0 / R, v_rr=19.1, omega_rr=0.99 * 19.1 / R)
     assert (o["v_front"], o["omega_front"]) == (20.2, 0.7 * 20.2 / R)  # slip 0.3 against 0.1
     assert (o["v_rear"], o["omega_rear"]) == (19.0, 0.95 * 19.0 / R)  # 0.05 against 0.01
-    assert bc.braking_slip(0.0, 0.0, R, 0.1) == 0.0  # at rest: no slip, no division by zero
+    o = out(coordinator(), v_fl=-3.0, omega_fl=0.0, v_fr=20.2, omega_fr=0.7 * 20.2 / R,
+            v_rl=19.0, omega_rl=0.95 * 19.0 / R, v_rr=19.1, omega_rr=0.99 * 19.1 / R)
+    assert (o["v_front"], o["omega_front"]) == (-3.0, 0.0)  # locked, sliding backwards: slip 1, not -1
 
 
 @pytest.mark.parametrize("values, message", [

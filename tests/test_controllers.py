@@ -150,6 +150,24 @@ def test_the_braking_slip_is_the_one_law_bit_for_bit(monkeypatch):
     assert calls == [(30.0, 0.9 * 30.0 / 0.326, 0.326, 0.1), (30.0, 0.9 * 30.0 / 0.381, 0.381, 0.1)]
 
 
+def test_a_wheel_sliding_backwards_reads_locked():
+    """A spinning car's wheel can slide backwards (v < 0, issue 14's car-split-mu). Wheel-speed sensors and
+    a reference speed are unsigned, so the controllers measure slip.measured_braking_slip: locked reads 1
+    (braking_slip's sign gives -1, which asked the PI and bang-bang controllers for full pressure), a wheel
+    rolling backwards 0, and for v, omega >= 0 it is braking_slip to the last bit."""
+    R, v_eps = 0.326, 0.1
+    assert slip.measured_braking_slip(-8.0, 0.0, R, v_eps) == 1.0
+    assert slip.braking_slip(-8.0, 0.0, R, v_eps) == -1.0
+    assert slip.measured_braking_slip(-8.0, -8.0 / R, R, v_eps) == 0.0
+    rng = np.random.default_rng(3)
+    for v, omega in zip(rng.uniform(0.0, 40.0, 1000).tolist(), rng.uniform(0.0, 130.0, 1000).tolist()):
+        assert slip.measured_braking_slip(v, omega, R, v_eps) == slip.braking_slip(v, omega, R, v_eps)
+    held = pi.sample(pi.PIState(integral=2000.0, Tb_cmd=2000.0), -8.0, 0.0, 2400.0, 0.15, AS_CODED)
+    assert held.Tb_cmd < 2000.0  # slip 1 > 0.15: take torque off, not full pressure
+    p = bb.BangBangParams(0.2, 135.58, 0.01, 2033.7, 1.0, 0.001, True, 0.381)
+    assert bb.sample(bb.BangBangState(), -8.0, 0.0, p).u == -1.0  # release
+
+
 def test_every_modulating_cap_is_the_one_law(monkeypatch):
     """"The ABS can only take torque away" is modulation.driver_limit / cap_by_driver for the PI, sliding-mode
     and bang-bang controllers and the actuator; on the demands the FMUs accept (>= 0) it is min(T, T_driver),
@@ -318,14 +336,15 @@ def test_the_reference_engine_refuses_a_bad_controller_parameter(built_fmus):
 
 
 def test_pi_resumes_braking_after_a_wheel_slid_backwards():
-    # a spinning car's wheel slides backwards locked: lambda = (v - R omega) / |v| = -1 reads as far below the
-    # reference, the driver's demand passes and the bumpless integrator tracks cap - K_P e = 2400 - 5800 * 1.4.
-    # Rolling forward again (lambda 0 < lambda*), the command must come back: anti-windup that holds the integrator
-    # whenever the command is below 0 kept it at 0 N m for good (issue 14, car-split-mu with individual control).
+    # a wheel whose rim runs at twice its centre's speed (lambda = (v - R omega) / |v| = -1; in a spinning car, as
+    # a wheel that slid backwards read before slip.measured_braking_slip) is far below the reference: the driver's
+    # demand passes and the bumpless integrator tracks cap - K_P e = 2400 - 5800 * 1.4. Rolling again (lambda 0 <
+    # lambda*), the command must come back: anti-windup that holds the integrator whenever the command is below 0
+    # kept it at 0 N m for good (issue 14, car-split-mu with individual control).
     p = pi.PIParams.from_values({**PI_PRESETS["consistent"].values, "Tb_max": 4000.0, "modulating": True, "R": 0.326})
     s = pi.PIState()
     for _ in range(40):
-        s = pi.sample(s, -15.0, 0.0, 2400.0, 0.4, p)
+        s = pi.sample(s, 15.0, 2.0 * 15.0 / 0.326, 2400.0, 0.4, p)
     assert s.Tb_cmd == 2400.0 and s.integral == pytest.approx(2400.0 - 5800.0 * 1.4)
     for _ in range(200):
         s = pi.sample(s, 10.0, 10.0 / 0.326, 2400.0, 0.2, p)

@@ -29,7 +29,7 @@ def test_on_a_uniform_road_every_strategy_stops_as_individual_control(built_fmus
 
 def test_on_the_mu_split_select_low_trades_the_stop_for_the_yaw(built_fmus):
     """car-split-mu with PI at every wheel (dry left, ice right, theta 1 and 8, split by the road's y):
-    - individual control stops in 72.2 m but yaws at 205 deg/s and turns through 435 deg (a spin);
+    - individual control stops in 69.2 m but yaws at 205 deg/s and turns through 446 deg (a spin);
     - select-low on both axles brakes every wheel as the icy one allows: 13 deg/s of yaw, no heading
       change to speak of, and the car has not stopped after 10 s (185 m);
     - the production mix (individual front, select-low rear) lies between them in yaw (38 deg/s) and
@@ -52,7 +52,7 @@ def test_on_the_mu_split_select_low_trades_the_stop_for_the_yaw(built_fmus):
 def test_with_each_wheel_on_its_side_the_mix_lies_between(built_fmus):
     """car-split-mu-sides: the same mu-split, but every wheel keeps its side's road wherever the car goes.
     The trade-off is then the one the issue expects: select-low stops longest with the least yaw,
-    individual control shortest with the most, and the mix lies between them in both (PI: 105.3 < 115.2
+    individual control shortest with the most, and the mix lies between them in both (PI: 105.3 < 115.1
     < 203.0 m; 99.6 > 45.1 > 8.7 deg/s)."""
     individual = _run("car-split-mu-sides", "individual")
     low = _run("car-split-mu-sides", "select-low")
@@ -61,7 +61,7 @@ def test_with_each_wheel_on_its_side_the_mix_lies_between(built_fmus):
     assert individual["yaw_rate_peak_dps"] > mix["yaw_rate_peak_dps"] > low["yaw_rate_peak_dps"]
     assert individual["stopped"] and mix["stopped"] and not low["stopped"]
     assert individual["stopping_distance_m"] == pytest.approx(105.3, abs=0.1)
-    assert mix["stopping_distance_m"] == pytest.approx(115.2, abs=0.1)
+    assert mix["stopping_distance_m"] == pytest.approx(115.1, abs=0.1)
     assert low["yaw_rate_peak_dps"] == pytest.approx(8.7, abs=0.1)
 
 

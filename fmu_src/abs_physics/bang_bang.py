@@ -57,7 +57,7 @@ class BangBangState:
 
 
 def sample(state: BangBangState, v: float, omega: float, p: BangBangParams) -> BangBangState:
-    measured = float(slip.braking_slip(v, omega, p.R, p.v_eps)) if p.enabled else 0.0
+    measured = float(slip.measured_braking_slip(v, omega, p.R, p.v_eps)) if p.enabled else 0.0
     error = p.slip_d - measured
     return BangBangState(1.0 if error >= 0.0 else -1.0, state.y, state.P)
 

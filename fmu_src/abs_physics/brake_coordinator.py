@@ -37,6 +37,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from .errors import require_choice, require_range
+from .slip import measured_braking_slip
 from .model import Event, Model, unchanged
 
 CORNERS = ("fl", "fr", "rl", "rr")
@@ -76,15 +77,12 @@ def limit_difference(left: float, right: float, allowed: float) -> tuple[float, 
     return left, right
 
 
-def braking_slip(v: float, omega: float, R: float, v_eps: float) -> float:
-    """(v - R omega) / max(|v|, v_eps): a wheel's braking slip (thesis sign)."""
-    return (v - R * omega) / max(abs(v), v_eps)
-
-
 def worse(v_left: float, omega_left: float, v_right: float, omega_right: float, R: float,
           v_eps: float) -> tuple[float, float]:
-    """(v, omega) of the axle's wheel with the larger braking slip (the left one where they are equal)."""
-    if braking_slip(v_right, omega_right, R, v_eps) > braking_slip(v_left, omega_left, R, v_eps):
+    """(v, omega) of the axle's wheel with the larger braking slip as an ABS measures it (unsigned speeds:
+    ``slip.measured_braking_slip``; the left one where they are equal)."""
+    if measured_braking_slip(v_right, omega_right, R, v_eps) > measured_braking_slip(v_left, omega_left, R,
+                                                                                      v_eps):
         return v_right, omega_right
     return v_left, omega_left
 

@@ -83,7 +83,7 @@ def sample(state: PIState, v: float, omega: float, Tb_driver: float, lam_star: f
             cap = modulation.driver_limit(Tb_driver)
             return PIState(cap, cap, state.slip_ref, False)
         return PIState(state.integral, state.Tb_cmd, state.slip_ref, False)
-    measured = float(slip.braking_slip(v, omega, p.R, p.v_eps))
+    measured = float(slip.measured_braking_slip(v, omega, p.R, p.v_eps))
     ref = min(lam_star, p.slip_max)
     error = ref - measured
     integral = state.integral + p.Ki * p.Ts * error
@@ -121,7 +121,7 @@ class PIController(Sampled):
         return PIState()
 
     def sample(self, t, x, u, d):
-        return sample(d, u["v"], u["omega"], u["Tb_driver"], self.table.slip(u["v"]), self.params)
+        return sample(d, u["v"], u["omega"], u["Tb_driver"], self.table.slip(abs(u["v"])), self.params)
 
     def held(self, x, u, d):
         return {"Tb_cmd": d.Tb_cmd, "slip_ref": d.slip_ref, "active": d.active}

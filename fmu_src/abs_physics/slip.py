@@ -55,6 +55,17 @@ def braking_slip(v: float, omega: float, R: float, v_eps: float) -> float:
     return -((R * omega - v) / max(abs(v), v_eps))
 
 
+def measured_braking_slip(v: float, omega: float, R: float, v_eps: float) -> float:
+    """The braking slip an ABS measures: (|v| - R|omega|) / max(|v|, v_eps).
+
+    A wheel-speed sensor counts teeth and a reference speed is a speed: neither has a sign. A wheel of a
+    spinning car that slides backwards (v < 0) locked reads 1, as it is, not ``braking_slip``'s -1, which
+    a controller would take as a wheel far below its slip and brake harder. Equal to ``braking_slip`` for
+    v, omega >= 0 (every quarter-car run).
+    """
+    return braking_slip(abs(v), abs(omega), R, v_eps)
+
+
 def braking_slip_array(v, omega, R, v_eps):
     """``braking_slip`` on arrays of v and omega (a recorded run's panel in the FMU documentation)."""
     import numpy as np  # only recorded time series are arrays; the FMUs' single values do not import numpy

@@ -3,11 +3,12 @@
 
     python studies/full_vehicle.py [--docs DIR] [--workers 2] [--runs DIR]
 
-Runs the shipped grid ``car-catalogue`` on Dask (issue 14's eleven catalogue scenarios x PI, sliding
+Runs the shipped grid ``car-catalogue`` on Dask (issue 14's twelve catalogue scenarios x PI, sliding
 mode, rule-based, bang-bang x individual, select-low, individual front with select-low rear, one controller
-per axle; resumable: ``--runs`` keeps the table, default results/full-vehicle), each scenario without ABS,
-the PI mix with the yaw-moment build-up delay on the two mu-splits, and R13-H's k_M on the four uniform
-straight stops (``analysis.adhesion``). Writes the tables of docs/full-vehicle.md between its markers.
+per axle; resumable: ``--runs`` keeps the tables, default results/full-vehicle), each scenario without ABS,
+the grid ``car-yaw-delay`` (the PI mix with the yaw-moment build-up delay off and at three rates, against
+three drivers, on the mu-splits), and R13-H's k_M on the four uniform straight stops
+(``analysis.adhesion``). Writes the tables of docs/full-vehicle.md between its markers.
 """
 
 from __future__ import annotations
@@ -18,8 +19,6 @@ from pathlib import Path
 
 from abs_cosim import simulate
 from abs_cosim.analysis.adhesion import max_braking_rate
-from abs_cosim.analysis.car_controllers import with_strategy
-from abs_cosim.analysis.controllers import with_controller
 from abs_cosim.apps.pages import write_block
 from abs_cosim.measure import approval
 from abs_cosim.sweep.grid import load as load_grid
@@ -31,7 +30,7 @@ ROOT = Path(__file__).resolve().parents[1]
 DOC = ROOT / "docs" / "full-vehicle.md"
 UNIFORM = {"car-straight-dry": "dry", "car-straight-wet": "wet", "car-straight-snow": "snow",
            "car-straight-ice": "ice"}
-SPLITS = ("car-split-mu", "car-split-mu-wet")
+SPLITS = ("car-split-mu", "car-split-mu-wet", "car-split-mu-sides")
 STRATEGY_NAMES = {"individual": "individual", "select-low": "select-low", "per-axle": "per axle",
                   "individual-front-select-low-rear": "mix"}
 
@@ -60,6 +59,31 @@ _SHORT = {"adhesion utilisation": "ε", "longest wheel lock above 15 km/h": "loc
           "body's largest distance from the lane centre": "lane"}
 
 
+#: the drivers of the grid car-yaw-delay: (lag, gain, preview time) and what the table calls them
+DRIVERS = (((0.15, 1.0, 1.0), "catalogue's"), ((0.3, 1.0, 1.0), "slower (lag 0.3 s)"),
+           ((0.15, 2.0, 0.7), "tighter (gain 2, preview 0.7 s)"))
+
+
+def _driver(row) -> tuple:
+    return row["driver.tau_nm"], row["driver.preview_gain"], row["driver.preview_time"]
+
+
+def _delay_table(rows: list, scenarios) -> str:
+    """The yaw-moment delay's table: per split and driver, the delay off and at each rate."""
+    names = dict(DRIVERS)
+    lines = ["| scenario | driver | delay [N·m/s] | distance [m] | yaw peak [°/s] | steering 2 s / overall [°] | "
+             "lane [m] | lock > 15 km/h [s] |", "|---|---|---|---|---|---|---|---|"]
+    order = {d: i for i, (d, _) in enumerate(DRIVERS)}
+    for r in sorted(rows, key=lambda r: (scenarios.index(r["scenario"]), order[_driver(r)], r["coord.ymb"],
+                                          r["coord.ymb_rate"])):
+        delay = f"{r['coord.ymb_rate']:.0f}" if r["coord.ymb"] else "off"
+        lines.append(f"| `{r['scenario']}` | {names[_driver(r)]} | {delay} | {_distance(r)} | "
+                     f"{_fmt(r['yaw_rate_peak_dps'])} | {_fmt(r['steering_correction_2s_deg'], 0)} / "
+                     f"{_fmt(r['steering_wheel_peak_deg'], 0)} | {_fmt(r['lane_excursion_m'], 2)} | "
+                     f"{_fmt(r['lock_above_15kmh_s'], 2)} |")
+    return "\n".join(lines) + "\n"
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--docs", type=Path, default=DOC.parent, help="the docs folder to write into")
@@ -78,11 +102,14 @@ def main(argv=None) -> int:
         m = simulate(load(name)).metrics
         none[name] = {"scenario": name, "controller": "none", "strategy": "", **m}
         print(f"  {name} without ABS: {m['stopping_distance_m']:.1f} m", file=sys.stderr)
-    ymb = {}
-    for name in SPLITS:
-        m = simulate(with_strategy(with_controller(load(name), "pi"), "individual-front-select-low-rear",
-                                   ymb=True)).metrics
-        ymb[name] = {"scenario": name, "controller": "pi", "strategy": "mix + delay", **m}
+    delay_grid = load_grid("car-yaw-delay")
+    print(f"car-yaw-delay: {delay_grid.size()} cases", file=sys.stderr)
+    delay_summary = run_sweep(delay_grid, args.runs / "yaw-delay", workers=args.workers, figures=False)
+    failed += delay_summary.failed
+    delays = [r for r in read_table(args.runs / "yaw-delay").to_pylist() if r["status"] == OK]
+    # the catalogue's driver with the delay at its defaults: a row of the scorecard
+    ymb = {r["scenario"]: {**r, "strategy": "mix + delay"} for r in delays
+           if r["coord.ymb"] and r["coord.ymb_rate"] == 2000.0 and _driver(r) == DRIVERS[0][0]}
     k_m = {}
     for name in UNIFORM:
         k_m[name] = max_braking_rate(name).k_m
@@ -130,8 +157,9 @@ def main(argv=None) -> int:
                          f"{_fmt(r['steering_wheel_peak_deg'], 0)} | {_fmt(r['lane_excursion_m'], 2)} | "
                          f"{_verdict(card)} |")
     write_block(doc, "scorecard", "\n".join(lines) + "\n")
+    write_block(doc, "delay-table", _delay_table(delays, list(SPLITS)))
     write_block(doc, "study-runs", f"{len(rows)} catalogue runs ({failed} failed), {len(none)} without ABS, "
-                                   f"{len(ymb)} with the delay, k_M searched on {len(k_m)} roads "
+                                   f"{len(delays)} of the delay against three drivers, k_M searched on {len(k_m)} roads "
                                    f"({', '.join(f'{UNIFORM[n]} {v:.3f}' for n, v in k_m.items())}).\n")
     return 0
 

@@ -182,7 +182,8 @@ def old_pi_sample(state, v, omega, Tb_driver, lam_star, p):
             cap = max(Tb_driver, 0.0)
             return PIState(cap, cap, state.slip_ref, False)
         return replace(state, active=False)
-    measured = float(old_braking_slip(v, omega, p.R, p.v_eps))
+    # issue 14: the slip from unsigned speeds (slip.measured_braking_slip), the conditional anti-windup below
+    measured = float(old_braking_slip(abs(v), abs(omega), p.R, p.v_eps))
     ref = min(lam_star, p.slip_max)
     error = ref - measured
     integral = state.integral + p.Ki * p.Ts * error
@@ -190,7 +191,7 @@ def old_pi_sample(state, v, omega, Tb_driver, lam_star, p):
     cap = max(Tb_driver, 0.0) if p.modulating else p.Tb_max
     if p.modulating and command >= cap:
         return PIState(cap - p.Kp * error, cap, ref, False)
-    if p.anti_windup and (command > cap or command < 0.0):
+    if p.anti_windup and ((command > cap and error > 0.0) or (command < 0.0 and error < 0.0)):
         integral = state.integral
         command = p.Kp * error + integral
     return replace(state, integral=integral, Tb_cmd=min(max(command, 0.0), cap), slip_ref=ref, active=True)
@@ -416,7 +417,8 @@ def test_rule_based_sample_over_a_run():
 def test_bang_bang_sample_measures_the_same_slip():
     p = bang_bang.BangBangParams(0.2, 135.58, 0.01, 2033.7, 1.0, 0.001, True, 0.381)
     for v, w in WHEELS:
-        expected = 1.0 if p.slip_d - float(old_braking_slip(v, w, p.R, p.v_eps)) >= 0.0 else -1.0
+        # unsigned speeds (issue 14: slip.measured_braking_slip)
+        expected = 1.0 if p.slip_d - float(old_braking_slip(abs(v), abs(w), p.R, p.v_eps)) >= 0.0 else -1.0
         assert bang_bang.sample(bang_bang.BangBangState(), v, w, p).u == expected
 
 

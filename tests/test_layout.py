@@ -43,7 +43,7 @@ def test_every_model_has_its_folder_and_every_folder_its_registration():
 
 
 def test_every_model_declares_a_role_the_design_knows():
-    roles = {"driver", "road", "actuator", "vehicle", "tire", "controller", "coordinator"}
+    roles = {"driver", "road", "actuator", "vehicle", "tire", "controller", "coordinator", "estimator"}
     assert {m.ROLE for m in MODELS.values()} <= roles
     assert {m.ROLE for m in MODELS.values()} == roles
 

@@ -5,7 +5,8 @@ Thin adapter: ports and parameters here, the physics is ``abs_physics.pi_control
 
 from pathlib import Path
 
-from abs_fmu.controller import SAMPLING_PARAMETERS, SampledController, controller_inputs, torque_outputs
+from abs_fmu.controller import (SAMPLING_PARAMETERS, THETA_ESTIMATE, SampledController, controller_inputs,
+                                torque_outputs)
 from abs_fmu.peak_tables import peak_tables_file
 from abs_fmu.slave import Var
 from abs_fmu.tire import CONTROLLER_LUGRE_PARAMETERS
@@ -23,7 +24,8 @@ class PIController(SampledController):
     description = "PI slip controller with a model-based optimal-slip reference (Gao, Ch. IV, Appendix C)"
     VARIABLES = (
         *controller_inputs(),
-        *torque_outputs(("omega", "v", "Tb_driver")),
+        THETA_ESTIMATE,
+        *torque_outputs(("omega", "v", "Tb_driver", "theta_est")),
         Var("preset", "parameter", type="String", start="consistent",
             description="named parameter set: " + ", ".join(PI_PRESETS)
             + "; parameters left at their default take the preset's value"),

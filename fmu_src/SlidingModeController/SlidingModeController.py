@@ -5,7 +5,8 @@ Thin adapter: ports and parameters here, the physics is ``abs_physics.sliding_mo
 
 from pathlib import Path
 
-from abs_fmu.controller import SAMPLING_PARAMETERS, SampledController, controller_inputs, torque_outputs
+from abs_fmu.controller import (SAMPLING_PARAMETERS, THETA_ESTIMATE, SampledController, controller_inputs,
+                                torque_outputs)
 from abs_fmu.peak_tables import peak_tables_file
 from abs_fmu.slave import Var
 from abs_fmu.tire import CONTROLLER_LUGRE_PARAMETERS
@@ -20,10 +21,11 @@ class SlidingModeController(SampledController):
     """Sliding-mode control of the slip on the surface x3 + delta lambda_max x2 (eq. 5.17)."""
 
     PHYSICS = sliding_mode.SlidingModeController
-    description = "Sliding-mode slip controller on the lumped LuGre plant (Gao, Ch. V, Appendix D)"
+    _DEPENDS = ("omega", "v", "Tb_driver", "z", "theta_est")
     _DEPENDS = ("omega", "v", "Tb_driver", "z")
     VARIABLES = (
         *controller_inputs(z=True),
+        THETA_ESTIMATE,
         *torque_outputs(_DEPENDS),
         Var("surface", "output", unit="m/s", depends=_DEPENDS, description="the sliding variable s at the last sample"),
         Var("preset", "parameter", type="String", start="thesis-as-coded",

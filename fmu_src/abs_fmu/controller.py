@@ -67,6 +67,13 @@ def torque_outputs(depends: tuple[str, ...], **descriptions: str) -> tuple[Var, 
     )
 
 
+#: the optional input of a model-based controller (PI, sliding mode): the road factor an estimator gives it.
+#: Not called theta_hat, the controller's parameter of its fixed belief, which it replaces while it is > 0
+THETA_ESTIMATE = Var(
+    "theta_est", "input", lo=0.0, hi=1e3, start=0.0, unit="1", optional=True,
+    description="the road factor from a friction estimator (its theta_hat); > 0 replaces the parameter "
+                "theta_hat in lambda*; 0 (unconnected): the parameter, exactly as without an estimator")
+
 SAMPLING_PARAMETERS = (
     Var("Ts", "parameter", start=0.005, unit="s", description="sample time (outputs held between samples)"),
     Var("modulating", "parameter", type="Boolean", start=False,

@@ -150,6 +150,17 @@ PARAMETERS: dict[str, Bound] = {
     "T_B": Bound(0.0, 10.0, lo_open=True),  # s
     "P_max": Bound(0.0, 1e6, lo_open=True),  # N.m
     "Kf": Bound(0.0, 1e4, lo_open=True),  # 1
+    # the friction estimators (their wheel, rolling and actuator parameters are the quantities above)
+    "theta_initial": Bound(0.0, 1e3, lo_open=True),  # 1
+    "theta_min": Bound(0.0, 1e3, lo_open=True),  # 1
+    "theta_max": Bound(0.0, 1e3, lo_open=True),  # 1
+    "forgetting_time": Bound(0.0, 1e3, lo_open=True),  # s
+    "Fn": Bound(1.0, 1e6),  # N
+    "load_transfer": Bound(-1e5, 1e5),  # kg
+    "excitation_torque": Bound(0.0, 1e6),  # N.m
+    "excitation_speed": Bound(0.0, 100.0),  # m/s
+    "excitation_slip": Bound(0.0, 1.0),  # 1
+    "lock_slip": Bound(0.0, 1.0, lo_open=True),  # 1
     # the actuator
     "tau": Bound(0.0, 10.0),  # s
     "rate_apply": Bound(0.0, 1e8),  # N.m/s

@@ -145,7 +145,7 @@ def register_peak_tables(path) -> None:
         pass
 
 
-@lru_cache(maxsize=32)
+@lru_cache(maxsize=256)  # a controller given an estimate visits some 30 theta nodes (theta_peaks)
 def peak_table(p: LuGreParams, edges: int, theta: float, slip_max: float = 1.0):
     """lambda*(v), mu_peak(v) of the braking curve, tabulated (``peak.PeakTable``) and shared: the shipped
     table where there is one, else computed (with numpy)."""

@@ -33,6 +33,7 @@ from .controller import Sampled, require_sample_period
 from .errors import require_range
 from .lugre_steady import believed_peak_table
 from .presets import PI_PRESETS, lugre_params
+from .theta_peaks import ThetaPeaks, reference_peak
 
 if TYPE_CHECKING:  # peak.py needs numpy to build its table; the FMU imports it only then
     from .peak import PeakTable
@@ -111,17 +112,21 @@ class PIController(Sampled):
     HAS_MODULATING = True
     params: PIParams
     table: "PeakTable"
+    peaks: ThetaPeaks  # lambda* on the road an estimator gives (input theta_est)
 
     @classmethod
     def from_values(cls, values):
         params = PIParams.from_values(values)
-        return cls(params, believed_peak_table(lugre_params(values).validated(), values))
+        lugre = lugre_params(values).validated()
+        table = believed_peak_table(lugre, values)
+        return cls(params, table, ThetaPeaks(lugre, int(values["patch_edges"]), float(values["theta_hat"])))
 
     def initial_discrete(self, u):
         return PIState()
 
     def sample(self, t, x, u, d):
-        return sample(d, u["v"], u["omega"], u["Tb_driver"], self.table.slip(abs(u["v"])), self.params)
+        lam_star = reference_peak(self.table, self.peaks, abs(u["v"]), u.get("theta_est", 0.0))
+        return sample(d, u["v"], u["omega"], u["Tb_driver"], lam_star, self.params)
 
     def held(self, x, u, d):
         return {"Tb_cmd": d.Tb_cmd, "slip_ref": d.slip_ref, "active": d.active}

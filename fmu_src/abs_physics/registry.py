@@ -15,6 +15,7 @@ from .driver import Driver
 from .lugre_2d import LuGre2DTire
 from .lugre_distributed import LuGreDistributedTire
 from .lugre_lumped import LuGreLumpedTire
+from .lugre_observer import LuGreObserverEstimator
 from .lugre_steady import LuGreSteadyTire
 from .magic_formula import MagicFormulaTire
 from .model import Model
@@ -24,6 +25,7 @@ from .quarter_car import QuarterCar
 from .road import Road
 from .rule_based import RuleBasedABS
 from .sliding_mode import SlidingModeController
+from .slip_rls import SlipRLSEstimator
 from .steering_driver import SteeringDriver
 from .slip_table import SlipTableTire
 from .szostak import SzostakTire
@@ -50,6 +52,8 @@ MODELS: dict[str, type[Model]] = {m.MODEL: m for m in (
     RuleBasedABS,
     BangBangABS,
     NoABS,
+    SlipRLSEstimator,
+    LuGreObserverEstimator,
 )}
 
 

@@ -33,6 +33,7 @@ from .errors import require_range
 from .lugre import LuGreParams, stribeck
 from .lugre_steady import believed_peak_table
 from .presets import SMC_PRESETS, lugre_params
+from .theta_peaks import ThetaPeaks, reference_peak
 
 if TYPE_CHECKING:  # peak.py needs numpy to build its table; the FMU imports it only then
     from .peak import PeakTable
@@ -123,17 +124,22 @@ class SlidingModeController(Sampled):
     BINDS = {"M": "m", "J": "J", "Ca": "Ca", "G": "g"}
     params: SMCParams
     table: "PeakTable"
+    peaks: ThetaPeaks  # lambda_max on the road an estimator gives (input theta_est)
 
     @classmethod
     def from_values(cls, values):
         params = SMCParams.from_values(values)
-        return cls(params, believed_peak_table(params.lugre, values))
+        return cls(params, believed_peak_table(params.lugre, values),
+                   ThetaPeaks(params.lugre, int(values["patch_edges"]), float(values["theta_hat"])))
+
+    def lam_max(self, u) -> float:
+        return reference_peak(self.table, self.peaks, u["v"], u.get("theta_est", 0.0))
 
     def initial_discrete(self, u):
-        return SMCState(lam_prev=self.table.slip(u["v"]))
+        return SMCState(lam_prev=self.lam_max(u))
 
     def sample(self, t, x, u, d):
-        return sample(d, u["z"], u["v"], u["omega"], u["Tb_driver"], self.table.slip(u["v"]), self.params)
+        return sample(d, u["z"], u["v"], u["omega"], u["Tb_driver"], self.lam_max(u), self.params)
 
     def held(self, x, u, d):
         return {"Tb_cmd": d.Tb_cmd, "slip_ref": d.slip_ref, "active": d.active, "surface": d.surface}

@@ -18,6 +18,7 @@ ROLE_PORTS = {
     "road": ({"x"}, {"theta"}),
     "driver": (set(), {"Tb_driver"}),
     "actuator": ({"Tb_cmd", "Tb_driver"}, {"Tb"}),
+    "estimator": ({"omega", "v", "Tb"}, {"theta_hat", "confidence"}),
 }
 
 

@@ -8,6 +8,8 @@ changes under the car, and a slower brake actuator.
    on the panic stop over every road with every belief.
 2. dry-to-ice: every controller on the changing road.
 3. actuator lag: every controller on the dry panic stop with tau = 0 ... 30 ms.
+4. estimating the road (issue 15, studies/robustness_estimators.py): the model-based controllers with a
+   fixed belief, the true theta, and each friction estimator; the estimators' learning gates.
 """
 
 from __future__ import annotations
@@ -121,6 +123,14 @@ def main(argv=None) -> int:
     lags = lag_study()
     write_block(DOC, "lag", lag_markdown(lags))
     figures(beliefs, lags)
+    print("estimating the road ...", file=sys.stderr)
+    import robustness_estimators as estimators
+
+    runs = estimators.study()
+    write_block(DOC, "estimators", estimators.table_markdown(runs))
+    write_block(DOC, "estimator-goals", estimators.goals_markdown(estimators.goals(runs)))
+    estimators.figure(runs, FIG / "robustness-estimators.png")
+    write_block(DOC, "estimator-gates", estimators.gate_markdown(estimators.gate_study()))
     print(DOC.read_text())
     return 0
 

@@ -89,6 +89,7 @@ PORT_UNITS = {
     "SteeringDriver": {"X": "m", "Y": "m", "psi": "rad", "v": "m/s", "r": "rad/s", "delta_sw": "rad", "Tb_driver": "N.m",
                        "path_error": "m"},
     "controller": {"omega": "rad/s", "v": "m/s", "Tb_driver": "N.m", "slip_ref": "1"},
+    "estimator": {"omega": "rad/s", "v": "m/s", "Tb": "N.m", "ax": "m/s2", "theta_hat": "1", "confidence": "1"},
 }
 
 
@@ -98,7 +99,8 @@ def test_units_descriptions_and_capabilities(built_fmus, model):
     md = read_model_description(str(built_fmus[model]))
     units = {v.name: v.unit for v in md.modelVariables if v.type == "Real"}
     # every tire by its role (SlipTableTire and SzostakTire offer no mu-slip curve, so are not in TIRE_MODELS)
-    role = "tire" if MODELS[model].ROLE == "tire" else "controller" if model in CONTROLLER_MODELS else model
+    role = MODELS[model].ROLE if MODELS[model].ROLE in ("tire", "estimator") else \
+        "controller" if model in CONTROLLER_MODELS else model
     expected = PORT_UNITS[role] or PORT_UNITS[role.removesuffix("Lagged")]
     assert {name: units[name] for name in expected} == expected
     defined = {u.name for u in md.unitDefinitions}

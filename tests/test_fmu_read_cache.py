@@ -22,10 +22,11 @@ from conftest import ALL_MODELS
 
 H = 1e-3
 #: models whose outputs the test's input changes do not move (a sampled output held between samples)
-HOLDING = ("BangBangABS",)
+HOLDING = ("BangBangABS", "SlipRLSEstimator", "LuGreObserverEstimator")
 #: a parameter of some models, set in initialisation mode (fmi2SetReal of a parameter: the full way)
 PARAMETER_NUDGE = {"Driver": {"profile": "step", "initial": 100.0}, "LuGreLumpedTire": {"R": 0.3},
-                   "MagicFormulaTire": {"R": 0.3}, "Road": {"theta_constant": 2.0}}
+                   "MagicFormulaTire": {"R": 0.3}, "Road": {"theta_constant": 2.0},
+                   "SlipRLSEstimator": {"theta_initial": 2.0}, "LuGreObserverEstimator": {"theta_initial": 2.0}}
 
 
 def _inputs(model):

@@ -80,7 +80,8 @@ def test_setters_refuse_outputs_wrong_types_and_fixed_parameters_and_change_noth
 
 
 @pytest.mark.parametrize("model", [m for m in ALL_MODELS if m not in ("BangBangABS", "BrakeActuator", "NoABS",
-                                                                     "RuleBasedABS")])
+                                                                     "RuleBasedABS", "SlipRLSEstimator",
+                                                                     "LuGreObserverEstimator")])  # no String
 def test_strings_that_are_not_utf8_or_null_are_refused(built_fmus, model):
     got = child("strings", built_fmus[model])
     assert set(got["bad"]) == {"lone 0xff", "overlong /", "overlong 3 bytes", "surrogate", "above U+10FFFF",

@@ -32,7 +32,7 @@ def _estimator(cls, **overrides):
 _ADAPTER_DEFAULTS = dict(
     theta_initial=1.0, theta_min=0.5, theta_max=20.0, forgetting_time=0.05, Ts=1e-3,
     J=1.7, R=0.326, Fn=415 * 9.81, load_transfer=150.0, f0=0.01, fs=0.005, K_mph=2.237,
-    excitation_torque=20.0, excitation_speed=2.0, excitation_slip=0.02, lock_slip=0.95,
+    excitation_torque=20.0, excitation_speed=2.0, excitation_slip=0.005, excitation_sensitivity=0.25, lock_slip=0.95,
     tau=0.0, rate_apply=0.0, rate_release=0.0, **{**LUGRE_PRESETS["table-4.2"].values, "theta_scales_sigma2": True})
 
 
@@ -107,12 +107,21 @@ def test_before_any_braking_the_estimate_is_the_initial_belief_and_no_confidence
     assert 0.0 < _trace(_estimator(SlipRLSEstimator), T=0.3)[-1][3] < 1.0
 
 
-def test_below_the_excitation_slip_nothing_is_learnt():
+def test_where_the_force_does_not_show_theta_nothing_is_learnt():
     est = _estimator(SlipRLSEstimator)
     d = est.initial_discrete({})
     for k in range(200):  # 0.4 % slip at 20 m/s, braked: below excitation_slip, however wrong the force looks
         d = est.sample(k * 1e-3, None, {"omega": 0.996 * 20 / 0.326, "v": 20.0, "Tb": 800.0}, d)
     assert 1.0 / d.q == 1.0 and d.confidence == 0.0
+    for k in range(200, 400):  # 2 % slip on the dry road it believes in: r^2 = 0.05, below the gate's 0.25
+        d = est.sample(k * 1e-3, None, {"omega": 0.98 * 20 / 0.326, "v": 20.0, "Tb": 1500.0}, d)
+    assert 1.0 / d.q == 1.0 and d.confidence == 0.0
+    # believing ice, a wheel that grips at 1 % slip shows the road is not ice: r^2 is large there, it learns
+    est = _estimator(SlipRLSEstimator, theta_initial=8.0)
+    d = est.initial_discrete({})
+    for k in range(100):
+        d = est.sample(k * 1e-3, None, {"omega": 0.99 * 20 / 0.326, "v": 20.0, "Tb": 0.183 * 0.326 * 415 * 9.81}, d)
+    assert 1.0 < 1.0 / d.q < 3.5  # most of the way: nearer dry, 1 % slip stops showing theta (r^2 < 0.25)
 
 
 def test_the_observer_s_steady_curve_is_eq_3_4_11():

@@ -160,6 +160,7 @@ PARAMETERS: dict[str, Bound] = {
     "excitation_torque": Bound(0.0, 1e6),  # N.m
     "excitation_speed": Bound(0.0, 100.0),  # m/s
     "excitation_slip": Bound(0.0, 1.0),  # 1
+    "excitation_sensitivity": Bound(0.0, 1.0),  # 1
     "lock_slip": Bound(0.0, 1.0, lo_open=True),  # 1
     # the actuator
     "tau": Bound(0.0, 10.0),  # s

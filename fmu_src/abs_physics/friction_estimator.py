@@ -23,14 +23,15 @@ optionally, the body's deceleration. Never the tire's force or the road's theta.
 
    clipped to [1/theta_max, 1/theta_min]. T_f, the forgetting time, is how long the estimate remembers
    the road it has seen: short enough to follow a jump of theta in a few tenths of a second.
-4. Excitation. Only a braked wheel (T_b > excitation_torque) at speed (v > excitation_speed) whose slip
-   lies between excitation_slip and lock_slip tells theta apart: at vanishing slip every road gives the
-   same force (the curves share their slope at the origin: theta enters eq. 3.4.11 only through g), and a
-   locked or standing wheel's omega says nothing about the force. Otherwise the estimate and what it knows
-   hold. At 2 % slip (the default bound) a dry road's force depends on theta only weakly (r^2 = 0.05 in
-   step 5's terms), while a model's transient errors are as large there as anywhere: a wrong estimate
-   learnt at low slip costs more than the samples are worth. The price: a wheel held below 2 % (ice at
-   high speed gives 95 % of its peak force at 1.3 % slip) teaches nothing; docs/robustness.md measures it.
+4. Excitation. Only a braked wheel (T_b > excitation_torque) at speed (v > excitation_speed), between
+   excitation_slip and lock_slip, whose force shows theta (step 5's r^2 >= excitation_sensitivity) teaches
+   anything; otherwise the estimate and what it knows hold. A locked or standing wheel's omega says nothing
+   about its force. At vanishing slip every road gives the same force (the curves share their slope at the
+   origin: theta enters eq. 3.4.11 only through g), so how much a slip shows theta depends on the road:
+   r^2 = 0.05 at 2 % slip on a dry road, 0.85 on ice. A gate on r^2 (0.25: above 5 % slip on a dry road,
+   from below 1 % on ice), evaluated at the current estimate, learns wherever the force can correct it --
+   a wheel that believes ice and grips at 1 % slip on a dry road -- and nowhere a model's transient errors
+   would outweigh what the sample says about theta (docs/robustness.md measures both gates).
 5. Confidence: the forgetting-weighted mean, over the samples that taught something, of the square of the
    model's relative sensitivity r = (q / mu_hat) d mu_hat / d q, starting from 0 (nothing seen):
 
@@ -84,6 +85,7 @@ class EstimatorParams:
     excitation_torque: float
     excitation_speed: float
     excitation_slip: float
+    excitation_sensitivity: float
     lock_slip: float
     tau: float
     rate_apply: float
@@ -214,11 +216,13 @@ class FrictionEstimator(Model):
         Fz = max(p.Fn - p.load_transfer * ax_mid, 1e-3 * p.Fn)
         y = measured_mu(d.omega, omega, v_mid, Tb_mean, Fz, p)
         mu_hat, s, extra = self.sensitivity(d.model, v_r, rim, d.q)
+        relative = s * d.q / mu_hat if mu_hat > 0.0 else 0.0
+        if relative * relative < p.excitation_sensitivity:  # theta barely shows in this force: learn nothing
+            return replace(new, model=extra)
         f = math.exp(-p.Ts / p.forgetting_time)
         info = f * d.info + s * s * p.Ts
         q = d.q + s * (y - mu_hat) * p.Ts / info if info > 0.0 else d.q
         q = min(max(q, 1.0 / p.theta_max), 1.0 / p.theta_min)
-        relative = s * d.q / mu_hat if mu_hat > 0.0 else 0.0
         confidence = f * d.confidence + (1.0 - f) * min(relative * relative, 1.0)
         if q != d.q:
             extra = self.perturbed(extra, q - d.q)  # the model's memory moves with q, as the sensitivity says

@@ -231,6 +231,7 @@ def _run(args) -> int:
     name = args.scenario
     suffix = ("" if args.controller is None else f"+{args.controller}") \
         + ("" if args.strategy is None else f"+{args.strategy}") + ("+ymb" if args.ymb else "") \
+        + ("" if args.estimator is None else f"+{args.estimator}") \
         + ("" if args.engine == "cosim" else f"-{args.engine}")
     out = args.out or Path("results") / (Path(name).stem + suffix)
     if (args.strategy is not None or args.ymb) and args.controller in (None, "none"):
@@ -245,6 +246,10 @@ def _run(args) -> int:
         from ..analysis.car_controllers import with_strategy
 
         sc = with_strategy(sc, args.strategy or "individual", ymb=args.ymb)
+    if args.estimator is not None:  # an estimate of theta for the model-based controllers
+        from ..analysis.estimators import with_estimator
+
+        sc = with_estimator(sc, args.estimator)
     with build_system(sc) as system:
         if args.animate:
             from ..system.roles import find
@@ -598,6 +603,7 @@ def make_parser() -> argparse.ArgumentParser:
     from ..build.builder import add_arguments as add_build_arguments
     from ..conformance.checks import CHECKS
     from ..analysis.car_controllers import STRATEGY_CHOICES
+    from ..analysis.estimators import ESTIMATORS
     from ..analysis.controllers import CONTROLLERS
     from ..measure.mu_slip import TABLE_4_3_SPEEDS, TIRES
     from ..system.scenario import ALGORITHMS
@@ -643,6 +649,9 @@ def make_parser() -> argparse.ArgumentParser:
                         "strategy, or one controller per axle (per-axle); needs --controller")
     p.add_argument("--ymb", action="store_true",
                    help="the coordinator's yaw-moment build-up delay on the front axle (with --controller)")
+    p.add_argument("--estimator", type=choice("estimator", tuple(ESTIMATORS)), metavar=one_of(ESTIMATORS),
+                   help="give the model-based controllers (PI, sliding mode) the road: a friction estimator FMU "
+                        "beside each (rls, observer), or the road's true theta (oracle)")
     p.add_argument("--approval", action="store_true",
                    help="a four-wheel car: the type-approval scorecard (R13-H adhesion utilisation with k_M "
                         "searched on the scenario without ABS, wheel lock, steering, lane)")

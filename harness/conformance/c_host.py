@@ -101,13 +101,17 @@ def run_c_host(fmu: Path, exercise: Exercise, instances: list[dict], path_env: s
 
     The host gets a minimal environment (PATH, HOME, LANG, and ``extra_env``, e.g. ABS_FMU_LIBPYTHON): no
     PYTHONPATH, no VIRTUAL_ENV, no LD_LIBRARY_PATH, as a C program started from a desktop or another tool
-    would.
+    would. One numerics setting passes through: NPY_DISABLE_CPU_FEATURES, which picks numpy's transcendental
+    loops (tests/numpy_cpu.py); without it an FMU in the host and the same FMU in FMPy differ in the last bit
+    on an AVX-512 machine, which is not a portability fault.
     """
     if exercise.start_time != 0.0:
         raise HostError("the C host runs from t = 0 only")
     exe = host_executable()
     env = {"PATH": path_env if path_env is not None else os.environ.get("PATH", SYSTEM_PATH),
            "HOME": os.environ.get("HOME", "/"), "LANG": "C.UTF-8", **(extra_env or {})}
+    if "NPY_DISABLE_CPU_FEATURES" in os.environ:
+        env.setdefault("NPY_DISABLE_CPU_FEATURES", os.environ["NPY_DISABLE_CPU_FEATURES"])
     with tempfile.TemporaryDirectory(prefix=f"abs_cosim_chost_{exercise.model}_") as tmp:
         extract(str(fmu), tmp)
         script = host_script(Path(tmp), exercise, instances)

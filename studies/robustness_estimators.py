@@ -54,6 +54,7 @@ CASES = (
     Case("ice-to-dry", "ice-to-dry", "jump", controller="smc"),
     # the car's tires are Magic Formula tires: the PI's tire model stays the preset's (its theta is a LuGre model's)
     Case("car-split-mu-sides", "car-split-mu-sides", "uniform", controller="pi", car=True, tire_model=()),
+    Case("car-split-mu (drifts across the line)", "car-split-mu", "jump", controller="pi", car=True, tire_model=()),
     Case("car-dry-to-ice", "car-dry-to-ice", "jump", controller="pi", car=True, tire_model=()),
     Case("car-ice-to-dry", "car-ice-to-dry", "jump", controller="pi", car=True, tire_model=()),
 )
@@ -187,7 +188,7 @@ def goals_markdown(g) -> str:
 
 
 #: the learning gates compared (excitation_slip, excitation_sensitivity)
-GATES = ((0.02, 0.0), (0.005, 0.0), (0.005, 0.25))
+GATES = ((0.02, 0.0), (0.005, 0.0), (0.005, 0.25), (0.005, 0.1))
 
 
 def gate_study():

@@ -30,9 +30,9 @@ def _estimator(cls, **overrides):
 
 # the parameters as the FMUs start them (abs_fmu.estimator), for the quarter car's wheel with J = 1.7 kg m^2
 _ADAPTER_DEFAULTS = dict(
-    theta_initial=1.0, theta_min=0.5, theta_max=20.0, forgetting_time=0.05, Ts=1e-3,
+    theta_initial=1.0, theta_min=0.5, theta_max=20.0, forgetting_time=0.03, Ts=1e-3,
     J=1.7, R=0.326, Fn=415 * 9.81, load_transfer=150.0, f0=0.01, fs=0.005, K_mph=2.237,
-    excitation_torque=20.0, excitation_speed=2.0, excitation_slip=0.005, excitation_sensitivity=0.25, lock_slip=0.95,
+    excitation_torque=20.0, excitation_speed=2.0, excitation_slip=0.005, excitation_sensitivity=0.1, lock_slip=0.95,
     tau=0.0, rate_apply=0.0, rate_release=0.0, **{**LUGRE_PRESETS["table-4.2"].values, "theta_scales_sigma2": True})
 
 
@@ -86,10 +86,13 @@ def test_the_estimate_follows_a_theta_step_within_a_third_of_a_second(cls, theta
     trace = _trace(_estimator(cls), theta=theta)
     before = [r[2] for r in trace if 0.8 <= r[0] < 1.0]
     after = [r[2] for r in trace if 1.7 <= r[0] < 2.0]
-    # on the road it has seen for 0.8 s, and after the step, within 1.5 % (the distributed tire's transients
-    # against the steady and lumped models)
-    assert max(abs(b / theta[0] - 1) for b in before) < 0.015
-    assert max(abs(a / theta[1] - 1) for a in after) < 0.015
+    # on the road it has seen for 0.8 s, and after the step, within 2 %. Not exact, for two measured reasons
+    # that scale with 1/T_f (T_f = 0.03 s: 1.1-1.5 %, 0.05 s: 0.7-1.1 %): the sweep moves the slip by 0.2 % per
+    # 1 ms sample, and the trace holds each step's force from its start (as a co-simulation step does) while
+    # the estimator takes the interval's mid-point slip; and the distributed tire's bristles lag the steady
+    # curve (the observer's lumped dynamics lag a steady tire as much: 1.9 % on LuGreSteadyTire)
+    assert max(abs(b / theta[0] - 1) for b in before) < 0.02
+    assert max(abs(a / theta[1] - 1) for a in after) < 0.02
     settle = _settling_time(trace, 1.0, theta[1])
     assert settle is not None and settle < 0.3
     # the confidence: the mean squared relative sensitivity; on ice the force is theta's nearly everywhere
@@ -113,7 +116,7 @@ def test_where_the_force_does_not_show_theta_nothing_is_learnt():
     for k in range(200):  # 0.4 % slip at 20 m/s, braked: below excitation_slip, however wrong the force looks
         d = est.sample(k * 1e-3, None, {"omega": 0.996 * 20 / 0.326, "v": 20.0, "Tb": 800.0}, d)
     assert 1.0 / d.q == 1.0 and d.confidence == 0.0
-    for k in range(200, 400):  # 2 % slip on the dry road it believes in: r^2 = 0.05, below the gate's 0.25
+    for k in range(200, 400):  # 2 % slip on the dry road it believes in: r^2 = 0.05, below the gate's 0.1
         d = est.sample(k * 1e-3, None, {"omega": 0.98 * 20 / 0.326, "v": 20.0, "Tb": 1500.0}, d)
     assert 1.0 / d.q == 1.0 and d.confidence == 0.0
     # believing ice, a wheel that grips at 1 % slip shows the road is not ice: r^2 is large there, it learns
@@ -121,7 +124,7 @@ def test_where_the_force_does_not_show_theta_nothing_is_learnt():
     d = est.initial_discrete({})
     for k in range(100):
         d = est.sample(k * 1e-3, None, {"omega": 0.99 * 20 / 0.326, "v": 20.0, "Tb": 0.183 * 0.326 * 415 * 9.81}, d)
-    assert 1.0 < 1.0 / d.q < 3.5  # most of the way: nearer dry, 1 % slip stops showing theta (r^2 < 0.25)
+    assert 1.0 < 1.0 / d.q < 3.5  # most of the way: nearer dry, 1 % slip stops showing theta (r^2 < 0.1)
 
 
 def test_the_observer_s_steady_curve_is_eq_3_4_11():
@@ -249,3 +252,17 @@ def test_an_estimator_corrects_the_cost_of_believing_dry_on_ice(built_fmus):
         assert abs(estimated / oracle - 1) < 0.03
         assert (estimated - oracle) <= 0.25 * (fixed - oracle)
         assert run["est.theta_hat"][-1] == pytest.approx(8.0, rel=0.02)
+
+
+def test_run_estimator_writes_the_estimate_and_refuses_a_scenario_without_a_model_based_controller(
+        built_fmus, tmp_path, capsys):
+    from abs_cosim.apps.cli import main
+
+    assert main(["run", "panic-dry", "--estimator", "observer", "--no-plots", "--out", str(tmp_path / "run")]) == 0
+    header = (tmp_path / "run" / "results.csv").read_text().splitlines()[0]
+    assert "est.theta_hat" in header and "est.confidence" in header
+    capsys.readouterr()
+    # the car as shipped brakes without ABS: no controller to serve
+    assert main(["run", "car-split-mu", "--estimator", "rls", "--no-plots", "--out", str(tmp_path / "car")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "theta_est" in err[0] and "--controller pi" in err[0]

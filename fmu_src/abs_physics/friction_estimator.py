@@ -28,8 +28,8 @@ optionally, the body's deceleration. Never the tire's force or the road's theta.
    anything; otherwise the estimate and what it knows hold. A locked or standing wheel's omega says nothing
    about its force. At vanishing slip every road gives the same force (the curves share their slope at the
    origin: theta enters eq. 3.4.11 only through g), so how much a slip shows theta depends on the road:
-   r^2 = 0.05 at 2 % slip on a dry road, 0.85 on ice. A gate on r^2 (0.25: above 5 % slip on a dry road,
-   from below 1 % on ice), evaluated at the current estimate, learns wherever the force can correct it --
+   r^2 = 0.05 at 2 % slip on a dry road, 0.72 on ice. A gate on r^2 (0.1: above 3 % slip on a dry road,
+   from 0.5 % on ice), evaluated at the current estimate, learns wherever the force can correct it --
    a wheel that believes ice and grips at 1 % slip on a dry road -- and nowhere a model's transient errors
    would outweigh what the sample says about theta (docs/robustness.md measures both gates).
 5. Confidence: the forgetting-weighted mean, over the samples that taught something, of the square of the
@@ -38,7 +38,7 @@ optionally, the body's deceleration. Never the tire's force or the road's theta.
        c <- f c + (1 - f) min(r^2, 1)
 
    r is 1 where the force scales as 1/theta (a wheel near or past its peak, r^2 = 0.79 at the dry road's
-   peak slip, 0.98 on ice) and 0 where theta cannot be seen (r^2 = 0.05 at 2 % slip on a dry road): the
+   peak slip, 0.91 on ice) and 0 where theta cannot be seen (r^2 = 0.05 at 2 % slip on a dry road): the
    confidence says how well the recent braking determines theta, and rises over about T_f from the first.
 
 The two estimators differ only in step 3's model: ``slip_rls`` (the steady mu-slip curve, eq. 3.4.11) and

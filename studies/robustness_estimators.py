@@ -173,7 +173,7 @@ def goals_markdown(g) -> str:
     for kind, limit in GOALS.items():
         ok = "met" if g["worst"][kind] <= limit else "**missed**"
         lines.append(f"- Within {100 * limit:g} % of the true-θ stop on {'uniform roads' if kind == 'uniform' else 'a jump'}: "
-                     f"{ok} (worst {100 * g['worst'][kind]:.1f} %).")
+                     f"{ok} (worst {100 * g['worst'][kind]:.2f} %).")
     slowest = max((s for s in g["settle"] if s is not None), default=None)
     never = sum(s is None for s in g["settle"])
     ok = "met" if never == 0 and slowest is not None and slowest <= SETTLE_GOAL else "**missed**"
@@ -192,7 +192,7 @@ GATES = ((0.02, 0.0), (0.005, 0.0), (0.005, 0.25), (0.005, 0.1))
 
 
 def gate_study():
-    cases = [c for c in CASES if not c.car and c.controller is None and c.belief is None]
+    cases = [c for c in CASES if not c.car and c.controller is None]
     table = {}
     for case in cases:
         oracle = run(case, "oracle").distance
@@ -213,12 +213,11 @@ def figure(runs, path):
     from abs_cosim.measure import plots
 
     plt = plots.plt
-    shown = [c for c in runs if c.controller is None and not c.car] + \
-            [c for c in runs if c.car and c.kind == "jump"][:1] + [c for c in runs if c.car and c.kind == "uniform"]
-    fig, axes = plt.subplots(2, 3, figsize=(13, 7), sharey=False)
+    shown = [c for c in runs if c.controller is None and not c.car] + [c for c in runs if c.car][:3]
+    fig, axes = plt.subplots(2, 4, figsize=(17, 7), sharey=False)
     for ax, case in zip(axes.flat, shown):
         r = runs[case]
-        wheels = ("fl", "fr") if case.label == "car-split-mu-sides" else ("fl",) if case.car else ("",)
+        wheels = ("fl", "fr") if case.scenario.startswith("car-split") else ("fl",) if case.car else ("",)
         for w in wheels:
             tag = f" {w}" if w else ""
             ax.plot(r["oracle"].time, r["oracle"].theta[w], "k-", lw=2.2, alpha=0.35, label=f"road θ{tag}")

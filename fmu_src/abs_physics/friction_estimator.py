@@ -21,7 +21,8 @@ optionally, the body's deceleration. Never the tire's force or the road's theta.
 
        s = d mu_hat / d q,   I <- f I + s^2 Ts,   q <- q + s (mu_meas - mu_hat) Ts / I,   f = exp(-Ts / T_f)
 
-   clipped to [1/theta_max, 1/theta_min]. T_f, the forgetting time, is how long the estimate remembers
+   clipped to [1/theta_max, 1/theta_min], I starting at PRIOR_SAMPLES samples' worth of the first informative
+   sample's s^2 Ts (the belief theta_initial as a prior, forgotten as the data are). T_f, the forgetting time, is how long the estimate remembers
    the road it has seen: short enough to follow a jump of theta in a few tenths of a second.
 4. Excitation. Only a braked wheel (T_b > excitation_torque) at speed (v > excitation_speed), between
    excitation_slip and lock_slip, whose force shows theta (step 5's r^2 >= excitation_sensitivity) teaches
@@ -56,12 +57,15 @@ from typing import Any, ClassVar
 from . import slip
 from .actuator import ActuatorParams, torque_step
 from .bounds import TS_MAX, TS_MIN
-from .errors import ParameterError, require_range
+from .errors import ParameterError, require_choice, require_range
+from .lugre import LuGreParams
 from .model import Model
 from .quarter_car import rolling_coefficient
 
 #: relative step of q for the prediction's sensitivity
 SENSITIVITY_STEP = 1e-6
+#: the weight of the initial belief, in samples of the first informative sample's sensitivity (step 3)
+PRIOR_SAMPLES = 2
 
 
 @dataclass(frozen=True)
@@ -210,8 +214,9 @@ class FrictionEstimator(Model):
         lam = slip.measured_braking_slip(v_mid, omega_mid, p.R, 1e-3)
         v_r, rim = p.R * abs(omega_mid) - v_mid, p.R * abs(omega_mid)
         if not excited(v_mid, lam, Tb_mean, d.omega, omega, p):
-            # the tire model's own state still follows the wheel (the observer keeps tracking z)
-            _, extra = self.predict(d.model, v_r, rim, d.q)
+            # the tire model's own state still follows the wheel (the observer keeps tracking z and dz/dq, so
+            # that its first informative sample sees the right sensitivity)
+            _, _, extra = self.sensitivity(d.model, v_r, rim, d.q)
             return replace(new, model=extra)
         Fz = max(p.Fn - p.load_transfer * ax_mid, 1e-3 * p.Fn)
         y = measured_mu(d.omega, omega, v_mid, Tb_mean, Fz, p)
@@ -220,13 +225,33 @@ class FrictionEstimator(Model):
         if relative * relative < p.excitation_sensitivity:  # theta barely shows in this force: learn nothing
             return replace(new, model=extra)
         f = math.exp(-p.Ts / p.forgetting_time)
-        info = f * d.info + s * s * p.Ts
+        # the first informative sample counts against a prior of PRIOR_SAMPLES samples that agree with the
+        # belief, forgotten as the data are: one sample's model error cannot throw the estimate to a bound
+        info = f * d.info + s * s * p.Ts * (1.0 if d.info > 0.0 else 1.0 + PRIOR_SAMPLES)
         q = d.q + s * (y - mu_hat) * p.Ts / info if info > 0.0 else d.q
         q = min(max(q, 1.0 / p.theta_max), 1.0 / p.theta_min)
         confidence = f * d.confidence + (1.0 - f) * min(relative * relative, 1.0)
         if q != d.q:
             extra = self.perturbed(extra, q - d.q)  # the model's memory moves with q, as the sensitivity says
         return replace(new, q=q, info=info, confidence=confidence, model=extra, excited=True)
+
+
+@dataclass(frozen=True)
+class LuGreEstimator(FrictionEstimator):
+    """An estimator whose tire model is a LuGre model: the LuGre parameters and patch edges of the controller
+    it serves (``TIRE_PARAMETERS``, which a scenario copies from that controller)."""
+
+    TIRE_PARAMETERS = (*LuGreParams.__dataclass_fields__, "patch_edges")
+
+    lugre: LuGreParams = None
+    edges: int = 2
+
+    @classmethod
+    def from_values(cls, values):
+        from .presets import lugre_params
+
+        return cls(estimator_params(values), lugre_params(values).validated(),
+                   int(require_choice("patch_edges", values["patch_edges"], (1, 2))))
 
 
 def estimator_params(values: dict) -> EstimatorParams:

@@ -34,11 +34,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from .errors import require_choice
-from .friction_estimator import SENSITIVITY_STEP, FrictionEstimator, estimator_params
-from .lugre import LuGreParams, bristle_decay_rate, viscous
+from .friction_estimator import SENSITIVITY_STEP, LuGreEstimator
+from .lugre import bristle_decay_rate, viscous
 from .lugre_steady import phi
-from .presets import lugre_params
 
 
 def transport_rate(a: float, rim_speed: float, L: float, edges: int) -> float:
@@ -64,19 +62,10 @@ def z_interval(z0: float, v_r: float, b: float, h: float) -> tuple[float, float]
 
 
 @dataclass(frozen=True)
-class LuGreObserverEstimator(FrictionEstimator):
+class LuGreObserverEstimator(LuGreEstimator):
     """theta from the lumped LuGre model run as an observer: its extra state is (z, dz/dq)."""
 
     MODEL = "LuGreObserverEstimator"
-    TIRE_PARAMETERS = (*LuGreParams.__dataclass_fields__, "patch_edges")
-
-    lugre: LuGreParams = None
-    edges: int = 2
-
-    @classmethod
-    def from_values(cls, values):
-        return cls(estimator_params(values), lugre_params(values).validated(),
-                   int(require_choice("patch_edges", values["patch_edges"], (1, 2))))
 
     def rates(self, v_r: float, rim_speed: float, theta: float) -> tuple[float, float]:
         """(a, b): the bristles' own decay rate and the mean deflection's, a + kappa R|omega|."""

@@ -17,30 +17,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .errors import require_choice
-from .friction_estimator import FrictionEstimator, estimator_params
-from .lugre import LuGreParams
+from .friction_estimator import LuGreEstimator
 from .lugre_steady import steady_mu
-from .presets import LUGRE_PRESETS, lugre_params
-
-#: the estimator's own tire model at start: the thesis's Table 4.2 tire with the factor 2 of eq. 3.4.11
-DEFAULT_TIRE = {k: v for k, v in LUGRE_PRESETS["table-4.2"].values.items()}
 
 
 @dataclass(frozen=True)
-class SlipRLSEstimator(FrictionEstimator):
+class SlipRLSEstimator(LuGreEstimator):
     """theta from the steady LuGre curve by recursive least squares (no state of its own)."""
 
     MODEL = "SlipRLSEstimator"
-    TIRE_PARAMETERS = (*LuGreParams.__dataclass_fields__, "patch_edges")
-
-    lugre: LuGreParams = None
-    edges: int = 2
-
-    @classmethod
-    def from_values(cls, values):
-        return cls(estimator_params(values), lugre_params(values).validated(),
-                   int(require_choice("patch_edges", values["patch_edges"], (1, 2))))
 
     def predict(self, extra, v_r, rim_speed, q):
         return -steady_mu(v_r, rim_speed, 1.0 / q, self.lugre, self.edges), extra

@@ -212,8 +212,12 @@ def planar_mu_of_mean(zbar, v_r, theta, p: LuGreParams):
 
 
 def mean_deflection(field, grid: PatchGrid) -> float:
-    """Load-weighted mean bristle deflection over the patch [m]."""
-    return float(np.dot(grid.weights, field))
+    """Load-weighted mean bristle deflection over the patch [m].
+
+    Summed exactly rounded (``math.fsum``), not with ``np.dot``: BLAS picks its dot kernel by CPU and thread
+    setup, and a kernel's summation order moved the force by an ulp between two processes on one machine
+    (FMPy and the C host, tests/test_portability.py, on an AVX-512 CPU); fsum's result is the same everywhere."""
+    return math.fsum((grid.weights * field).tolist())
 
 
 def mu(field, v_r, theta, p: LuGreParams, grid: PatchGrid) -> float:

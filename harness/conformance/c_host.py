@@ -95,23 +95,29 @@ def host_script(fmu_dir: Path, exercise: Exercise, instances: list[dict]) -> str
     return "\n".join(lines) + "\n"
 
 
+#: environment variables that choose numpy's and OpenBLAS's CPU paths: the host takes ours, so that its numbers
+#: are comparable with FMPy's in this process
+NUMERICS_SETTINGS = ("NPY_DISABLE_CPU_FEATURES", "OPENBLAS_CORETYPE")
+
+
 def run_c_host(fmu: Path, exercise: Exercise, instances: list[dict], path_env: str | None = None,
                timeout: float = 300.0, extra_env: dict[str, str] | None = None) -> HostRun:
     """Run ``exercise`` in the C host; ``path_env`` is its PATH (default: ours), nothing else is inherited.
 
     The host gets a minimal environment (PATH, HOME, LANG, and ``extra_env``, e.g. ABS_FMU_LIBPYTHON): no
     PYTHONPATH, no VIRTUAL_ENV, no LD_LIBRARY_PATH, as a C program started from a desktop or another tool
-    would. One numerics setting passes through: NPY_DISABLE_CPU_FEATURES, which picks numpy's transcendental
-    loops (tests/numpy_cpu.py); without it an FMU in the host and the same FMU in FMPy differ in the last bit
-    on an AVX-512 machine, which is not a portability fault.
+    would. The numerics settings pass through (``NUMERICS_SETTINGS``: which CPU paths numpy's loops and its
+    BLAS take, tests/numpy_cpu.py); without them an FMU in the host and the same FMU in FMPy differ in the
+    last bit on an AVX-512 machine, which is not a portability fault.
     """
     if exercise.start_time != 0.0:
         raise HostError("the C host runs from t = 0 only")
     exe = host_executable()
     env = {"PATH": path_env if path_env is not None else os.environ.get("PATH", SYSTEM_PATH),
            "HOME": os.environ.get("HOME", "/"), "LANG": "C.UTF-8", **(extra_env or {})}
-    if "NPY_DISABLE_CPU_FEATURES" in os.environ:
-        env.setdefault("NPY_DISABLE_CPU_FEATURES", os.environ["NPY_DISABLE_CPU_FEATURES"])
+    for name in NUMERICS_SETTINGS:
+        if name in os.environ:
+            env.setdefault(name, os.environ[name])
     with tempfile.TemporaryDirectory(prefix=f"abs_cosim_chost_{exercise.model}_") as tmp:
         extract(str(fmu), tmp)
         script = host_script(Path(tmp), exercise, instances)

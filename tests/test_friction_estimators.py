@@ -266,3 +266,14 @@ def test_run_estimator_writes_the_estimate_and_refuses_a_scenario_without_a_mode
     assert main(["run", "car-split-mu", "--estimator", "rls", "--no-plots", "--out", str(tmp_path / "car")]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "theta_est" in err[0] and "--controller pi" in err[0]
+
+
+def test_behind_a_coordinator_each_estimator_reads_the_command_that_reaches_its_brake(built_fmus):
+    from abs_cosim.analysis.car_controllers import with_strategy
+    from abs_cosim.analysis.controllers import with_controller
+
+    sc = with_estimator(with_strategy(with_controller(load("car-split-mu-sides"), "pi"), "select-low"), "rls")
+    feeds = {c.dst: (c.src, c.output) for c in sc.connections if c.dst.startswith("est_") and c.input == "Tb"}
+    assert feeds == {f"est_{c}": ("coord", f"Tb_cmd_out_{c}") for c in ("fl", "fr", "rl", "rr")}
+    assert {(c.src, c.dst) for c in sc.connections if c.input == "theta_est"} == \
+        {(f"est_{c}", f"abs_{c}") for c in ("fl", "fr", "rl", "rr")}

@@ -96,7 +96,8 @@ def with_estimator(scenario: Scenario, choice: str, parameters: dict | None = No
         if fmu is None:  # the road's theta at this wheel, as the tire sees it
             tire_theta = [c for c in sc.connections if c.input == "theta" and c.dst == f"tire{suffix}"]
             if not tire_theta:
-                raise ScenarioError(f"scenario {sc.name}: nothing feeds tire{suffix}.theta")
+                raise ScenarioError(f"scenario {sc.name}: the oracle reads the road's theta, and nothing feeds "
+                                    f"tire{suffix}.theta (the tire's theta is a parameter here): use rls or observer")
             sc.connections.append(Connection(tire_theta[0].src, tire_theta[0].output, name, "theta_est"))
             continue
         est = f"est{suffix}"

@@ -18,14 +18,11 @@ step's time goes by instance and FMI call (every call timed, in a run of its own
 
 from __future__ import annotations
 
-import argparse
 import sys
-import time
 from pathlib import Path
 
-from machine import measured, write_page
+from machine import interleaved_walls, measured, scenario_arguments, timed_run, write_page
 
-from abs_cosim.fmi import fmu as fmi
 from abs_cosim.engines.master import CoSimulation
 from abs_cosim.engines.simulation import prepare
 from abs_cosim.measure import metrics
@@ -49,30 +46,17 @@ def _system(scenario: str, car: str, horizon: float):
 def measure(scenario: str, horizon: float, repeat: int) -> dict:
     systems = {car: _system(scenario, car, horizon) for car in CARS}
     masters = {car: CoSimulation(s, metrics.signals_needed(s)) for car, s in systems.items()}
-    out = {car: {"walls": []} for car in CARS}
+    out = {car: {} for car in CARS}
     try:
         for car, m in masters.items():  # instantiate once: the timed runs reset
             r = m.run()
             out[car]["steps"] = len(r.time) - 1
             out[car]["loop_evaluations"] = m.loop_evaluations
             out[car]["distance"] = float(r["car.distance"][-1])
-        for _ in range(repeat):
-            for car, m in masters.items():
-                start = time.perf_counter()
-                m.run()
-                out[car]["walls"].append(time.perf_counter() - start)
+        for car, walls in interleaved_walls(masters, repeat).items():
+            out[car]["walls"] = walls
         for car, system in systems.items():
-            timer = fmi.CallTimer()
-            fmi.time_calls(timer)
-            try:
-                with CoSimulation(system, metrics.signals_needed(system)) as timed:
-                    timed.run()
-                    timer.reset()
-                    start = time.perf_counter()
-                    timed.run()
-                    wall = time.perf_counter() - start
-            finally:
-                fmi.time_calls(None)
+            timer, wall = timed_run(system, metrics.signals_needed(system))
             steps = out[car]["steps"]
             out[car]["timed"] = {"wall_s": wall, "inside_s": timer.seconds, "calls_per_step": timer.calls / steps,
                                  "by_call": {f"{i} {f}": (s / steps * 1e6, c / steps)
@@ -126,16 +110,9 @@ def report(scenario: str, horizon: float, m: dict) -> str:
 
 
 def main(argv=None) -> int:
-    global DOCS
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--scenario", default="car-split-mu")
-    parser.add_argument("--horizon", type=float, default=2.0)
-    parser.add_argument("--repeat", type=int, default=3)
-    parser.add_argument("--docs", type=Path, default=DOCS)
-    args = parser.parse_args(argv)
-    DOCS = args.docs
+    args = scenario_arguments(__doc__.splitlines()[0], DOCS, "car-split-mu", argv)
     m = measure(args.scenario, args.horizon, args.repeat)
-    write_page(DOCS, SECTION, "## The four-wheel car\n\n" + report(args.scenario, args.horizon, m))
+    write_page(args.docs, SECTION, "## The four-wheel car\n\n" + report(args.scenario, args.horizon, m))
     return 0
 
 

@@ -18,18 +18,15 @@ a run of its own: ``fmi.CallTimer``).
 
 from __future__ import annotations
 
-import argparse
 import sys
-import time
 from pathlib import Path
 
-from machine import measured, write_page
+from machine import interleaved_walls, measured, scenario_arguments, timed_run, write_page
 
 from abs_cosim.analysis.controllers import with_controller
 from abs_cosim.analysis.estimators import LABELS, with_estimator
 from abs_cosim.engines.master import CoSimulation
 from abs_cosim.engines.simulation import prepare
-from abs_cosim.fmi import fmu as fmi
 from abs_cosim.measure import metrics
 from abs_cosim.system.assembly import build_system
 
@@ -52,25 +49,14 @@ def _system(scenario: str, variant: str, horizon: float):
 def measure(scenario: str, horizon: float, repeat: int) -> dict:
     systems = {v: _system(scenario, v, horizon) for v in VARIANTS}
     masters = {v: CoSimulation(s, metrics.signals_needed(s)) for v, s in systems.items()}
-    out = {v: {"walls": [], "fmus": len(systems[v].components)} for v in VARIANTS}
+    out = {v: {"fmus": len(systems[v].components)} for v in VARIANTS}
     try:
         for v, m in masters.items():  # instantiate once: the timed runs reset
             out[v]["steps"] = len(m.run().time) - 1
-        for _ in range(repeat):
-            for v, m in masters.items():
-                start = time.perf_counter()
-                m.run()
-                out[v]["walls"].append(time.perf_counter() - start)
+        for v, walls in interleaved_walls(masters, repeat).items():
+            out[v]["walls"] = walls
         for v, system in systems.items():
-            timer = fmi.CallTimer()
-            fmi.time_calls(timer)
-            try:
-                with CoSimulation(system, metrics.signals_needed(system)) as timed:
-                    timed.run()
-                    timer.reset()
-                    timed.run()
-            finally:
-                fmi.time_calls(None)
+            timer, _ = timed_run(system, metrics.signals_needed(system))
             steps = out[v]["steps"]
             estimators = sum(s for (i, _), (s, c) in timer.by_call.items() if i.startswith("est_"))
             out[v]["calls_per_step"] = timer.calls / steps
@@ -103,16 +89,9 @@ def report(scenario: str, horizon: float, m: dict) -> str:
 
 
 def main(argv=None) -> int:
-    global DOCS
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--scenario", default="car-split-mu-sides")
-    parser.add_argument("--horizon", type=float, default=2.0)
-    parser.add_argument("--repeat", type=int, default=3)
-    parser.add_argument("--docs", type=Path, default=DOCS)
-    args = parser.parse_args(argv)
-    DOCS = args.docs
+    args = scenario_arguments(__doc__.splitlines()[0], DOCS, "car-split-mu-sides", argv)
     m = measure(args.scenario, args.horizon, args.repeat)
-    write_page(DOCS, SECTION, "## Friction estimators on the car\n\n" + report(args.scenario, args.horizon, m))
+    write_page(args.docs, SECTION, "## Friction estimators on the car\n\n" + report(args.scenario, args.horizon, m))
     return 0
 
 

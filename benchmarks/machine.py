@@ -3,6 +3,7 @@ docs/benchmarks.md (a generated block, abs_cosim.apps.pages)."""
 
 from __future__ import annotations
 
+import argparse
 import time
 from pathlib import Path
 
@@ -46,3 +47,44 @@ def read_tables(page: Path, name: str) -> list[list[dict]]:
         elif not all(set(c) <= set("-: ") for c in cells):
             rows.append(dict(zip(header, cells)))
     return tables
+
+
+def scenario_arguments(description: str, docs: Path, scenario: str, argv=None) -> argparse.Namespace:
+    """--scenario, --horizon [s], --repeat and --docs: the arguments of a benchmark that times one scenario's
+    variants side by side (benchmarks/car.py, benchmarks/estimators.py)."""
+    parser = argparse.ArgumentParser(description=description)
+    parser.add_argument("--scenario", default=scenario)
+    parser.add_argument("--horizon", type=float, default=2.0)
+    parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--docs", type=Path, default=docs)
+    return parser.parse_args(argv)
+
+
+def interleaved_walls(masters: dict, repeat: int) -> dict:
+    """{key: [wall seconds]} of ``repeat`` runs of every master, interleaved (A, B, A, B, ...), so that a busy
+    moment of a shared machine falls on all of them; each master has run once before (instantiated)."""
+    walls = {key: [] for key in masters}
+    for _ in range(repeat):
+        for key, master in masters.items():
+            start = time.perf_counter()
+            master.run()
+            walls[key].append(time.perf_counter() - start)
+    return walls
+
+
+def timed_run(system, signals) -> tuple:
+    """(CallTimer of one run with every FMI call timed, that run's wall seconds), after an untimed warm-up."""
+    from abs_cosim.engines.master import CoSimulation
+    from abs_cosim.fmi import fmu as fmi
+
+    timer = fmi.CallTimer()
+    fmi.time_calls(timer)
+    try:
+        with CoSimulation(system, signals) as timed:
+            timed.run()
+            timer.reset()
+            start = time.perf_counter()
+            timed.run()
+            return timer, time.perf_counter() - start
+    finally:
+        fmi.time_calls(None)

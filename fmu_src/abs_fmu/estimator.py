@@ -14,13 +14,13 @@ the estimator reads closes no algebraic loop.
 
 from __future__ import annotations
 
-from pythonfmu import DefaultExperiment
+import dataclasses
 
-from abs_physics.presets import LUGRE_PRESETS
+from pythonfmu import DefaultExperiment
 
 from .controller import SampledController
 from .slave import Var
-from .tire import CONTROLLER_LUGRE_PARAMETERS, PATCH_EDGES
+from .tire import LUGRE_MODEL_PARAMETERS, PATCH_EDGES
 
 #: what theta_hat and confidence depend on directly (module docstring: not the torque)
 DEPENDS = ("omega", "v", "ax")
@@ -40,8 +40,6 @@ ESTIMATOR_PORTS = (
         description="how well recent braking determines theta: the forgetting-weighted mean of the squared "
                     "relative sensitivity of the force to theta (0: nothing seen, 1: all braking near the peak)"),
 )
-
-_TIRE = LUGRE_PRESETS["table-4.2"].values
 
 ESTIMATOR_PARAMETERS = (
     Var("theta_initial", "parameter", start=1.0, unit="1", description="the belief before any braking"),
@@ -73,11 +71,10 @@ ESTIMATOR_PARAMETERS = (
         description="the actuator's apply rate limit, as modelled (0: none)"),
     Var("rate_release", "parameter", start=0.0, unit="N.m/s",
         description="the actuator's release rate limit, as modelled (0: none)"),
-    *(Var(v.name, v.kind, type=v.type, start=_TIRE[v.name], unit=v.unit,
-          description=v.description.replace("controller's", "estimator's"))
-      for v in CONTROLLER_LUGRE_PARAMETERS),
-    Var(PATCH_EDGES.name, "parameter", type="Integer", choices=(1, 2), start=2,
-        description="the estimator's LuGre curve: 2 = eq. 3.4.11 (Table 4.3), 1 = Appendix C's"),
+    *(dataclasses.replace(v, description=f"{v.description} (the estimator's tire model)")
+      for v in LUGRE_MODEL_PARAMETERS),
+    dataclasses.replace(PATCH_EDGES, description="the estimator's LuGre curve: 2 = eq. 3.4.11 (Table 4.3), "
+                                                 "1 = Appendix C's"),
 )
 
 

@@ -17,7 +17,7 @@ from typing import ClassVar
 
 from .bounds import TS_MAX, TS_MIN
 from .errors import require_range
-from .model import Model
+from .model import Model, SampledModel
 
 
 def require_sample_period(Ts: float) -> float:
@@ -41,17 +41,5 @@ class Controller(Model):
     SWITCH_OFF_LABEL: ClassVar[str] = ""
 
 
-class Sampled(Controller):
+class Sampled(Controller, SampledModel):
     """A controller sampled every ``params.Ts`` with zero-order hold (subclasses: ``params``, ``held``)."""
-
-    @property
-    def sample_period(self) -> float:
-        return self.params.Ts
-
-    def outputs(self, t, x, u, d=None):
-        """The held outputs; before the start state is known (d None) those of the start state."""
-        return self.held(x, u, self.initial_discrete(u) if d is None else d)
-
-    def held(self, x, u, d) -> dict:
-        """Every output from the continuous state x, the inputs and the held discrete state d."""
-        raise NotImplementedError

@@ -59,7 +59,7 @@ from .actuator import ActuatorParams, torque_step
 from .bounds import TS_MAX, TS_MIN
 from .errors import ParameterError, require_choice, require_range
 from .lugre import LuGreParams
-from .model import Model
+from .model import SampledModel
 from .quarter_car import rolling_coefficient
 
 #: relative step of q for the prediction's sensitivity
@@ -124,7 +124,7 @@ class EstimatorParams:
 class EstimatorState:
     """q = 1/theta_hat; info, the forgetting-weighted sum of s^2 Ts; confidence (step 5); the previous
     sample's omega, v, ax and modelled torque (None before the first sample); Tb_cmd, the command held since
-    it; model, the tire model's own state (the observer's z and its sensitivity)."""
+    it; model, the tire model's own state (the observer's z and its sensitivity; None for a steady model)."""
 
     q: float
     info: float = 0.0
@@ -135,7 +135,6 @@ class EstimatorState:
     Tb: float = 0.0
     Tb_cmd: float = 0.0
     model: Any = None
-    excited: bool = False
 
 
 def measured_mu(omega0: float, omega1: float, v: float, Tb_mean: float, Fz: float, p: EstimatorParams) -> float:
@@ -151,25 +150,22 @@ def excited(v: float, lam: float, Tb_mean: float, omega0: float, omega1: float, 
 
 
 @dataclass(frozen=True)
-class FrictionEstimator(Model):
+class FrictionEstimator(SampledModel):
     """Base of the estimators' physics: a sampled model whose discrete state is an ``EstimatorState``.
 
     Subclasses give ``predict(extra, v_r, rim_speed, q) -> (mu_hat, extra_after)``: the mean braking force
     (>= 0 braking) per unit load their tire model predicts over one interval with the slip velocity v_r and
-    rim speed R|omega| held, from their own state ``extra``, for q = 1/theta; and ``start_extra``."""
+    rim speed R|omega| held, from their own state ``extra`` (None at the start), for q = 1/theta. A model with
+    a state (``STATEFUL``) also gives ``perturbed`` and ``with_sensitivity``, so that its state carries its
+    own sensitivity to q."""
 
     ROLE = "estimator"
     #: the tire-model parameters a scenario copies from the controller the estimator serves
     TIRE_PARAMETERS: ClassVar[tuple[str, ...]] = ()
+    #: the tire model has a state that must follow the wheel between the samples that teach something
+    STATEFUL: ClassVar[bool] = False
 
     params: EstimatorParams
-
-    @property
-    def sample_period(self) -> float:
-        return self.params.Ts
-
-    def start_extra(self, q: float):
-        return None
 
     def predict(self, extra, v_r: float, rim_speed: float, q: float) -> tuple[float, Any]:
         raise NotImplementedError
@@ -178,18 +174,19 @@ class FrictionEstimator(Model):
         """(mu_hat, d mu_hat / d q, extra after the interval), the derivative by a step in q."""
         dq = SENSITIVITY_STEP * q
         mu_hat, after = self.predict(extra, v_r, rim_speed, q)
-        mu_up, _ = self.predict(self.perturbed(extra, dq), v_r, rim_speed, q + dq)
-        return mu_hat, (mu_up - mu_hat) / dq, after
+        mu_up, after_up = self.predict(self.perturbed(extra, dq), v_r, rim_speed, q + dq)
+        return mu_hat, (mu_up - mu_hat) / dq, self.with_sensitivity(after, after_up, dq)
 
     def perturbed(self, extra, dq: float):
         """The model's state as it would be had q been q + dq all along (a state with memory of q)."""
         return extra
 
-    def initial_discrete(self, u):
-        return EstimatorState(q=1.0 / self.params.theta_initial, model=self.start_extra(1.0 / self.params.theta_initial))
+    def with_sensitivity(self, after, after_up, dq: float):
+        """The state after the interval, given the same interval's state had q been q + dq (``after_up``)."""
+        return after
 
-    def outputs(self, t, x, u, d=None):
-        return self.held(x, u, self.initial_discrete(u) if d is None else d)
+    def initial_discrete(self, u):
+        return EstimatorState(q=1.0 / self.params.theta_initial)
 
     def held(self, x, u, d: EstimatorState) -> dict:
         return {"theta_hat": 1.0 / d.q, "confidence": d.confidence}
@@ -208,16 +205,17 @@ class FrictionEstimator(Model):
         # the torque's mean over the interval: the command itself through an ideal actuator, else the trapezoid
         Tb_mean = target if actuator.ideal else 0.5 * (d.Tb + Tb)
         v_mid, omega_mid, ax_mid = 0.5 * (d.v + v), 0.5 * (d.omega + omega), 0.5 * (d.ax + ax)
-        new = replace(d, omega=omega, v=v, ax=ax, Tb=Tb, Tb_cmd=Tb_cmd, excited=False)
+        new = replace(d, omega=omega, v=v, ax=ax, Tb=Tb, Tb_cmd=Tb_cmd)
         if v_mid <= 0.0:
             return new
         lam = slip.measured_braking_slip(v_mid, omega_mid, p.R, 1e-3)
         v_r, rim = p.R * abs(omega_mid) - v_mid, p.R * abs(omega_mid)
         if not excited(v_mid, lam, Tb_mean, d.omega, omega, p):
+            if not self.STATEFUL:
+                return new
             # the tire model's own state still follows the wheel (the observer keeps tracking z and dz/dq, so
             # that its first informative sample sees the right sensitivity)
-            _, _, extra = self.sensitivity(d.model, v_r, rim, d.q)
-            return replace(new, model=extra)
+            return replace(new, model=self.sensitivity(d.model, v_r, rim, d.q)[2])
         Fz = max(p.Fn - p.load_transfer * ax_mid, 1e-3 * p.Fn)
         y = measured_mu(d.omega, omega, v_mid, Tb_mean, Fz, p)
         mu_hat, s, extra = self.sensitivity(d.model, v_r, rim, d.q)
@@ -233,7 +231,7 @@ class FrictionEstimator(Model):
         confidence = f * d.confidence + (1.0 - f) * min(relative * relative, 1.0)
         if q != d.q:
             extra = self.perturbed(extra, q - d.q)  # the model's memory moves with q, as the sensitivity says
-        return replace(new, q=q, info=info, confidence=confidence, model=extra, excited=True)
+        return replace(new, q=q, info=info, confidence=confidence, model=extra)
 
 
 @dataclass(frozen=True)

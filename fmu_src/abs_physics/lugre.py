@@ -97,6 +97,17 @@ def bristle_decay_rate(v_r: float, theta: float, p: LuGreParams) -> float:
     return theta * p.sigma0 * abs(v_r) / stribeck(v_r, p)
 
 
+def mu_of_mean(zbar: float, v_r, theta, p: LuGreParams) -> float:
+    """Normalised force F/F_z of a patch of bristles whose load-weighted mean deflection is zbar (eq. 3.2.2-3.2.4
+    summed over the patch): each bristle's sigma0 dz_j + sigma1 (v_r - a dz_j) is linear in dz_j, so
+
+        F/F_z = (sigma0 - sigma1 a) zbar + sigma1 v_r + sigma2 v_r
+
+    The distributed tire's force (``lugre_distributed``) and the LuGre observer's (``lugre_observer``)."""
+    a = float(bristle_decay_rate(v_r, theta, p))
+    return (p.sigma0 - p.sigma1 * a) * zbar + p.sigma1 * v_r + viscous(v_r, theta, p)
+
+
 def relax_fraction(rate: float, h: float) -> float:
     """(1 - exp(-rate*h)) / rate, the exact weight of a held input over a step h.
 

@@ -37,7 +37,7 @@ import numpy as np
 
 from . import slip
 from .errors import ParameterError, require_choice, require_range
-from .lugre import LuGreParams, bristle_decay_rate, viscous
+from .lugre import LuGreParams, bristle_decay_rate, mu_of_mean, viscous
 from .lugre_2d import LateralParams, mu_slopes, planar_partials
 from .lugre_steady import LuGreSteadyTire
 from .presets import DEFAULT_LUGRE_PRESET, LUGRE_PRESETS, lugre_params
@@ -223,13 +223,6 @@ def mean_deflection(field, grid: PatchGrid) -> float:
 def mu(field, v_r, theta, p: LuGreParams, grid: PatchGrid) -> float:
     """Normalised force F/F_z = sum_j w_j (sigma0 dz_j + sigma1 (v_r - a dz_j)) + sigma2 v_r."""
     return mu_of_mean(mean_deflection(field, grid), v_r, theta, p)
-
-
-def mu_of_mean(zbar: float, v_r, theta, p: LuGreParams) -> float:
-    """``mu`` from the field's load-weighted mean deflection zbar: the sum is linear in dz_j, so
-    F/F_z = (sigma0 - sigma1 a) zbar + sigma1 v_r + sigma2 v_r."""
-    a = float(bristle_decay_rate(v_r, theta, p))
-    return (p.sigma0 - p.sigma1 * a) * zbar + p.sigma1 * v_r + viscous(v_r, theta, p)
 
 
 @dataclass(frozen=True)

@@ -22,7 +22,8 @@ and the observer's steady curve is eq. 3.4.11 itself: in steady braking it fits 
 slip-curve estimator does, and it differs in the transients, where it follows the bristles' dynamics.
 
 The observer runs that z with the measured v_r and rim speed, exactly over each sample interval (the z
-equation is linear with the inputs held: ``lugre.relax_fraction``), and predicts the interval's mean force;
+equation is linear with the inputs held: ``z_interval``), and predicts the interval's mean force (the
+patch's, ``lugre.mu_of_mean``, at the interval's mean z);
 ``friction_estimator`` adapts q = 1/theta from the prediction error. Canudas-de-Wit et al. adapt theta with
 a Lyapunov gradient law; recursive least squares with forgetting is the same prediction error driven with
 a gain that normalises itself, so one forgetting time serves dry asphalt and ice. The observer's state is
@@ -34,8 +35,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from .friction_estimator import SENSITIVITY_STEP, LuGreEstimator
-from .lugre import bristle_decay_rate, viscous
+from .friction_estimator import LuGreEstimator
+from .lugre import bristle_decay_rate, mu_of_mean
 from .lugre_steady import phi
 
 
@@ -66,25 +67,22 @@ class LuGreObserverEstimator(LuGreEstimator):
     """theta from the lumped LuGre model run as an observer: its extra state is (z, dz/dq)."""
 
     MODEL = "LuGreObserverEstimator"
+    STATEFUL = True
 
     def rates(self, v_r: float, rim_speed: float, theta: float) -> tuple[float, float]:
         """(a, b): the bristles' own decay rate and the mean deflection's, a + kappa R|omega|."""
         a = bristle_decay_rate(v_r, theta, self.lugre)
         return a, a + transport_rate(a, rim_speed, self.lugre.L, self.edges)
 
-    def start_extra(self, q):
-        return None  # z starts where the wheel is, at the first interval's steady state
-
     def predict(self, extra, v_r, rim_speed, q):
-        p, h, theta = self.lugre, self.params.Ts, 1.0 / q
-        a, b = self.rates(v_r, rim_speed, theta)
-        if extra is None:
+        theta = 1.0 / q
+        _, b = self.rates(v_r, rim_speed, theta)
+        if extra is None:  # z starts where the wheel is, at the first interval's steady state
             z0, dz_dq = (v_r / b if b > 0.0 else 0.0), 0.0
         else:
             z0, dz_dq = extra
-        z1, z_mean = z_interval(z0, v_r, b, h)
-        mu = -(p.sigma0 * z_mean + p.sigma1 * (v_r - a * z_mean) + viscous(v_r, theta, p))
-        return mu, (z1, dz_dq)
+        z1, z_mean = z_interval(z0, v_r, b, self.params.Ts)
+        return -mu_of_mean(z_mean, v_r, theta, self.lugre), (z1, dz_dq)
 
     def perturbed(self, extra, dq):
         if extra is None:
@@ -92,17 +90,12 @@ class LuGreObserverEstimator(LuGreEstimator):
         z, dz_dq = extra
         return (z + dz_dq * dq, dz_dq)
 
-    def sensitivity(self, extra, v_r, rim_speed, q):
-        """As the base's, and the new state's dz/dq from the same perturbed run."""
-        dq = SENSITIVITY_STEP * q
-        mu_hat, (z1, _) = self.predict(extra, v_r, rim_speed, q)
-        mu_up, (z1_up, _) = self.predict(self.perturbed(extra, dq), v_r, rim_speed, q + dq)
-        return mu_hat, (mu_up - mu_hat) / dq, (z1, (z1_up - z1) / dq)
+    def with_sensitivity(self, after, after_up, dq):
+        """z after the interval, and its dz/dq from the same interval run with q + dq."""
+        return after[0], (after_up[0] - after[0]) / dq
 
     def steady_mu(self, slip_: float, v: float, theta: float) -> float:
         """The observer model's steady braking curve (z at rest): what it fits to a steady tire."""
-        p = self.lugre
         v_r, rim = -slip_ * v, (1.0 - slip_) * v
-        a, b = self.rates(v_r, rim, theta)
-        z = v_r / b if b > 0.0 else 0.0
-        return -(p.sigma0 * z + p.sigma1 * (v_r - a * z) + viscous(v_r, theta, p))
+        _, b = self.rates(v_r, rim, theta)
+        return -mu_of_mean(v_r / b if b > 0.0 else 0.0, v_r, theta, self.lugre)

@@ -141,6 +141,23 @@ class Model:
         return []
 
 
+class SampledModel(Model):
+    """A model sampled every ``params.Ts`` with zero-order hold: a controller (``controller.Sampled``), a friction
+    estimator (``friction_estimator.FrictionEstimator``). Subclasses give ``params`` and ``held``."""
+
+    @property
+    def sample_period(self) -> float:
+        return self.params.Ts
+
+    def outputs(self, t, x, u, d=None):
+        """The held outputs; before the start state is known (d None) those of the start state."""
+        return self.held(x, u, self.initial_discrete(u) if d is None else d)
+
+    def held(self, x, u, d) -> dict:
+        """Every output from the continuous state x, the inputs and the held discrete state d."""
+        raise NotImplementedError
+
+
 def _in_bounds_first(from_values):
     """``from_values`` that first refuses a value outside its name's physical range (bounds.py), so that
     every engine refuses what the FMUs refuse when the parameter is set."""

@@ -232,6 +232,14 @@ class QuarterCar(Model):
         return cls(QuarterCarParams.from_values(values), require_range("v0", values["v0"], 0.0, V0_MAX),
                    require_range("slip0", values["slip0"], 0.0, 1.0))
 
+    def wheel_model(self, corner=None) -> dict:
+        """What a model of this wheel needs (a friction estimator's): J, R, eq. 4.5's rolling coefficients (0
+        without eq. 4.5), and the load F_z = Fn - load_transfer a_x of eq. 4.8 (``normal_load``)."""
+        p = self.car
+        rolling = (p.f0, p.fs) if p.rolling == ROLLING_EQ_4_5 else (0.0, 0.0)
+        return {"J": p.J, "R": p.R, "f0": rolling[0], "fs": rolling[1], "K_mph": p.K_mph,
+                "Fn": normal_load(0.0, p), "load_transfer": p.axle * p.m_eq}
+
     def initial(self, u):
         """At rest on the road, at v0, the wheel at omega0 = (1 - slip0) v0 / R."""
         return [0.0, self.v0, (1.0 - self.slip0) * self.v0 / self.car.R]

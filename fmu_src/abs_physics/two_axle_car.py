@@ -254,6 +254,15 @@ class TwoAxleCar(Model):
                    float(values["vy0"]), float(values["yaw_rate0"]), float(values["X0"]), float(values["Y0"]),
                    float(values["psi0"]))
 
+    def wheel_model(self, corner: str) -> dict:
+        """What a model of one wheel needs (a friction estimator's): J, R, eq. 4.5's rolling coefficients (0
+        without it), and its load F_z = Fn - load_transfer a_x in straight braking (``normal_loads`` at S_y = 0,
+        linear in S_x = m a_x: ``load_slopes``)."""
+        p, i = self.car, CORNERS.index(corner)
+        rolling = (p.f0, p.fs) if p.rolling == ROLLING_EQ_4_5 else (0.0, 0.0)
+        return {"J": p.wheel_inertia(i), "R": p.R, "f0": rolling[0], "fs": rolling[1], "K_mph": p.K_mph,
+                "Fn": normal_loads(0.0, 0.0, p)[i], "load_transfer": -load_slopes(p)[i][0] * p.m}
+
     # ------------------------------------------------------------ start
     def initial(self, u):
         """At v0 (with vy0 and yaw_rate0) at (X0, Y0, psi0), every wheel rolling freely at its centre's

@@ -50,19 +50,13 @@ def _wheel(name: str) -> str | None:
     return corner if corner in CORNERS else None
 
 
-def _wheel_parameters(car_values: dict, corner: str | None) -> dict:
-    """The estimator's wheel: inertia, radius, rolling resistance, static load and load-transfer mass."""
-    v = car_values
-    rolling = {"f0": v["f0"], "fs": v["fs"], "K_mph": v["K_mph"]} if int(v.get("rolling", 1)) == 1 else \
-        {"f0": 0.0, "fs": 0.0, "K_mph": v["K_mph"]}
-    if corner is None:  # the quarter car: F_z = c m g - s m_eq a_x (eq. 4.8)
-        return {"J": v["J"], "R": v["R"], "Fn": v["load_share"] * v["m"] * v["g"],
-                "load_transfer": int(v["axle"]) * v["m_eq"], **rolling}
-    L = v["lf"] + v["lr"]
-    front = corner[0] == "f"
-    return {"J": v["J_f" if front else "J_r"], "R": v["R"],
-            "Fn": 0.5 * v["m"] * v["g"] * (v["lr"] if front else v["lf"]) / L,
-            "load_transfer": (1.0 if front else -1.0) * 0.5 * v["m"] * v["h_cg"] / L, **rolling}
+def _wheel_parameters(vehicle: str, car_values: dict, corner: str | None) -> dict:
+    """The estimator's wheel as the car model has it (``wheel_model``: inertia, radius, rolling resistance, and
+    the load F_z = Fn - load_transfer a_x)."""
+    if vehicle not in MODELS:
+        raise ScenarioError(f"an estimator takes its wheel from the car model, and {vehicle} is not one of ours: "
+                            "give the estimator's J, R, Fn and load_transfer as parameters")
+    return MODELS[vehicle].from_values(car_values).wheel_model(corner)
 
 
 def with_estimator(scenario: Scenario, choice: str, parameters: dict | None = None) -> Scenario:
@@ -116,7 +110,8 @@ def with_estimator(scenario: Scenario, choice: str, parameters: dict | None = No
         act = actuator_values.get(actuator_name, {})
         controller = found[name]
         params = {**{k: controller[k] for k in MODELS[fmu].TIRE_PARAMETERS},
-                  "theta_initial": controller["theta_hat"], **_wheel_parameters(car_values, corner),
+                  "theta_initial": controller["theta_hat"],
+                  **_wheel_parameters(sc.components[vehicle.name].fmu, car_values, corner),
                   **{k: act[k] for k in ("tau", "rate_apply", "rate_release") if k in act}}
         params.update(parameters or {})
         sc.components[est] = ComponentSpec(est, fmu, params)
